@@ -1,0 +1,60 @@
+#pragma once
+// The interpolation pyramid (paper Fig. 2): 2^p corner poses and p coefficients
+// are combined dimension by dimension (0, then 1, ...): 2^(p-1) interpolations
+// along dimension 0, then 2^(p-2) along dimension 1, ..., one along p-1, i.e.
+// exactly 2^p - 1 pairwise interpolations per degree of freedom. Positions are
+// lerped; orientations are slerped along the shortest arc.
+//
+// Slerp here is the vectorized, trig-free series of Eberly ("A Fast and
+// Accurate Algorithm for Computing SLERP", 2011): sin(t th)/sin(th) as a
+// polynomial in (cos th - 1) whose coefficients depend only on t, so they are
+// computed once per Run per dimension and shared by every segment and every
+// time sample. Measured error against the exact scalar slerp (math.h) is
+// asserted by tests/common/motion/pyramid_test.cpp (< 0.01 degree at any
+// angle). Output orientations are normalized.
+//
+// Determinism: only IEEE add/mul/div/sqrt are used, with FP contraction off,
+// so every build and every dispatch path (AVX2 or baseline SSE2) gives
+// bit-identical output: clients on different machines synthesize the same pose.
+
+#include <span>
+
+#include "interpose/motion/grid.h"
+#include "interpose/motion/pose.h"
+#include "interpose/motion/status.h"
+
+namespace interpose::motion {
+
+// Per-dimension slerp weights for one set of coefficients: computed once per
+// window, reused for every time sample of a motion.
+struct PyramidWeights {
+  static constexpr std::size_t kTerms = 8;
+  std::size_t dimensions = 0;
+  std::array<float, kMaxGridDimensions> u{};
+  // Polynomial coefficients (in powers of cos(theta) - 1) of the weight of the
+  // lower (c0) and upper (c1) operand, per dimension.
+  std::array<std::array<float, kTerms>, kMaxGridDimensions> c0{};
+  std::array<std::array<float, kTerms>, kMaxGridDimensions> c1{};
+
+  // Fails on p out of [1, kMaxGridDimensions] or a coefficient that is not a
+  // finite value in [0, 1].
+  static JobStatus Compute(std::span<const float> coefficients, PyramidWeights* out);
+};
+
+// Inputs are non-owning; Run never allocates and writes only `output`.
+struct PyramidJob {
+  std::span<const PoseConstView> corners;  // 2^p poses, grid corner order (grid.h)
+  const PyramidWeights* weights = nullptr; // p = weights->dimensions
+  PoseView output;                         // same segment_count as every corner
+
+  // Structural checks: weights present, corner count 2^p, matching segment
+  // counts, non-null data, output not aliasing a corner.
+  JobStatus Validate() const;
+  // Validate(), then the pyramid. Also rejects (returning an error, output
+  // unspecified) corner orientations that are not unit or positions that are
+  // not finite: these checks are fused into the first level, so bad data is
+  // never silently used.
+  JobStatus Run() const;
+};
+
+}  // namespace interpose::motion
