@@ -1,5 +1,6 @@
 #include "interpose/motion/grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -56,7 +57,15 @@ JobStatus RegularGrid::Locate(std::span<const float> target, GridLocation* out) 
     const GridAxis& a = axes_[d];
     // Double keeps (t - origin) / spacing exact enough that a target on a node
     // lands on it with u == 0 (or u == 1 on the last node).
-    const double position = (static_cast<double>(target[d]) - a.origin) / a.spacing;
+    double position = (static_cast<double>(target[d]) - a.origin) / a.spacing;
+    // A node parameter computed in float (origin + spacing * i) can miss the
+    // node by a few ulps, which would give u = 0.9999999 instead of 0 or report
+    // the last node as outside. Snap to the node within that rounding.
+    const double nearest = std::nearbyint(position);
+    const double magnitude = std::max({std::fabs(static_cast<double>(target[d])), std::fabs(static_cast<double>(a.origin)),
+                                       std::fabs(static_cast<double>(a.last()))});
+    if (std::fabs(position - nearest) * a.spacing <= 4.0 * std::numeric_limits<float>::epsilon() * magnitude)
+      position = nearest;
     const double last_cell = a.nodes - 2;
     double cell;
     double u;

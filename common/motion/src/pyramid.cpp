@@ -29,15 +29,15 @@ void series_coefficients(double t, std::array<float, kTerms>& out) {
 using v8f = float __attribute__((vector_size(32)));
 using v8i = int __attribute__((vector_size(32)));
 
-inline v8f load(const float* p) {
+[[gnu::always_inline]] inline v8f load(const float* p) {
   v8f v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
-inline v8f splat(float s) { return v8f{} + s; }
+[[gnu::always_inline]] inline void store(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline v8f splat(float s) { return v8f{} + s; }
 
-inline v8f horner(const std::array<float, kTerms>& c, v8f y) {
+[[gnu::always_inline]] inline v8f horner(const std::array<float, kTerms>& c, v8f y) {
   v8f r = splat(c[kTerms - 1]);
   for (std::size_t i = kTerms - 1; i-- > 0;) r = r * y + c[i];
   return r;
@@ -53,7 +53,7 @@ struct DimensionWeights {
 // slerp orientations (shortest arc). `bad` collects lanes whose inputs are not
 // unit quaternions when `check` is set (first pyramid level: raw corners).
 template <bool kCheck>
-inline void interpolate_block(const float* a, const float* b, const DimensionWeights& w, float* out, v8i& bad) {
+[[gnu::always_inline]] inline void interpolate_block(const float* a, const float* b, const DimensionWeights& w, float* out, v8i& bad) {
   const v8f u = splat(w.u);
   for (std::size_t c = kPx; c <= kPz; ++c) {
     const v8f pa = load(a + c * kLanes);
@@ -86,7 +86,7 @@ inline void interpolate_block(const float* a, const float* b, const DimensionWei
   store(out + kQw * kLanes, w0 * aw + w1 * bw);
 }
 
-inline void normalize_block(float* block, v8i& bad) {
+[[gnu::always_inline]] inline void normalize_block(float* block, v8i& bad) {
   v8f q[4];
   for (std::size_t i = 0; i < 4; ++i) q[i] = load(block + (kQx + i) * kLanes);
   const v8f n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
@@ -101,11 +101,12 @@ inline void normalize_block(float* block, v8i& bad) {
   bad |= ~(n2 > 0.0f);
 }
 
-// The whole pyramid for every block. Compiled twice (AVX2 and baseline) and
-// dispatched once at load time; the arithmetic is identical in both.
-__attribute__((target_clones("arch=x86-64-v3", "default"))) bool run_pyramid(const PoseConstView* corners,
-                                                                                const PyramidWeights& weights,
-                                                                                PoseView output) {
+// The whole pyramid for every block. Inlined into two entry points compiled
+// for x86-64-v3 (AVX2) and for baseline x86-64 (SSE2); the arithmetic is the
+// same IEEE operations in the same order in both, so their results are
+// bit-identical.
+[[gnu::always_inline]] inline bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights,
+                                                    PoseView output) {
   const std::size_t p = weights.dimensions;
   const std::size_t blocks = block_count(output.segment_count);
   DimensionWeights dims[kMaxGridDimensions];
@@ -136,6 +137,26 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) bool run_pyramid(con
   int flagged = 0;
   for (std::size_t l = 0; l < kLanes; ++l) flagged |= any[l];
   return flagged == 0;
+}
+
+[[gnu::target("arch=x86-64-v3")]] bool run_pyramid_x86_64_v3(const PoseConstView* corners,
+                                                             const PyramidWeights& weights, PoseView output) {
+  return run_pyramid_impl(corners, weights, output);
+}
+
+bool run_pyramid_baseline(const PoseConstView* corners, const PyramidWeights& weights, PoseView output) {
+  return run_pyramid_impl(corners, weights, output);
+}
+
+using RunPyramidFn = bool (*)(const PoseConstView*, const PyramidWeights&, PoseView);
+
+// Chosen once per process from the CPU's features.
+RunPyramidFn dispatched_run_pyramid() {
+  static const RunPyramidFn fn = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("x86-64-v3") ? &run_pyramid_x86_64_v3 : &run_pyramid_baseline;
+  }();
+  return fn;
 }
 
 }  // namespace
@@ -175,7 +196,18 @@ JobStatus PyramidJob::Validate() const {
 
 JobStatus PyramidJob::Run() const {
   if (const JobStatus status = Validate(); !status) return status;
-  if (!run_pyramid(corners.data(), *weights, output))
+  if (!dispatched_run_pyramid()(corners.data(), *weights, output))
+    return JobStatus::Fail("PyramidJob: a corner has a non-unit orientation or a non-finite position");
+  return JobStatus::Ok();
+}
+
+PyramidPath pyramid_dispatched_path() {
+  return dispatched_run_pyramid() == &run_pyramid_x86_64_v3 ? PyramidPath::kX86_64_V3 : PyramidPath::kBaseline;
+}
+
+JobStatus run_pyramid_baseline_for_testing(const PyramidJob& job) {
+  if (const JobStatus status = job.Validate(); !status) return status;
+  if (!run_pyramid_baseline(job.corners.data(), *job.weights, job.output))
     return JobStatus::Fail("PyramidJob: a corner has a non-unit orientation or a non-finite position");
   return JobStatus::Ok();
 }

@@ -17,6 +17,8 @@
 // so every build and every dispatch path (AVX2 or baseline SSE2) gives
 // bit-identical output: clients on different machines synthesize the same pose.
 
+#include <array>
+#include <cstdint>
 #include <span>
 
 #include "interpose/motion/grid.h"
@@ -56,5 +58,16 @@ struct PyramidJob {
   // never silently used.
   JobStatus Run() const;
 };
+
+// Test and benchmark hooks, not for production code. PyramidJob::Run picks,
+// once per process, the x86-64-v3 (AVX2) code path when the CPU has it and the
+// baseline x86-64 (SSE2) one otherwise. The hooks let tests check that both
+// paths give bit-identical poses on a machine that has AVX2.
+enum class PyramidPath : std::uint8_t { kBaseline = 0, kX86_64_V3 = 1 };
+// The path PyramidJob::Run uses on this machine.
+PyramidPath pyramid_dispatched_path();
+// Exactly PyramidJob::Run (same checks, same result contract) but always on
+// the baseline path.
+JobStatus run_pyramid_baseline_for_testing(const PyramidJob& job);
 
 }  // namespace interpose::motion
