@@ -1,0 +1,35 @@
+#pragma once
+// Validation of a client's ParameterUpdate before it is relayed. The server
+// owns the avatar id and the start time: it overwrites the sender's avatar
+// field and sets start_ms (0 = now; otherwise clamped into
+// [now - max_start_lag_ms, now + max_start_lead_ms]). Values outside the
+// database grid's range are clamped and reported as warnings; structurally
+// wrong updates (no kind, unknown grid, wrong value count, empty text) are
+// rejected with an error. Quantized integers cannot be non-finite; clients
+// reject non-finite floats when they quantize (wire/quantize.h).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "interpose/motion/database.h"
+#include "interpose/server/config.h"
+#include "interpose/wire/protocol.h"
+
+namespace interpose::server {
+
+struct ValidationWarning {
+  pb::WarningCode code = pb::WARNING_UNSPECIFIED;
+  std::string message;
+};
+
+struct ValidationResult {
+  std::string error;  // empty: accepted (possibly modified)
+  std::vector<ValidationWarning> warnings;
+  bool ok() const { return error.empty(); }
+};
+
+ValidationResult validate_update(const motion::Database& database, const ServerConfig& config,
+                                 std::uint32_t avatar, std::uint64_t now_ms, pb::ParameterUpdate* update);
+
+}  // namespace interpose::server

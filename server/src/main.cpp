@@ -1,0 +1,102 @@
+// interpose-server: loads or builds the motion database, then serves it and
+// relays parameter messages until SIGINT/SIGTERM. All logic is in the library.
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/program_options.hpp>
+#include <spdlog/spdlog.h>
+
+#include "interpose/server/demo_database.h"
+#include "interpose/server/server.h"
+
+namespace po = boost::program_options;
+using namespace interpose;
+
+int main(int argc, char** argv) {
+  server::ServerConfig config;
+  std::string database_file, log_level = "info";
+  long handshake_ms = config.handshake_timeout.count(), idle_ms = config.idle_timeout.count(),
+       heartbeat_ms = config.heartbeat_interval.count(), stats_ms = config.stats_interval.count();
+  po::options_description options("interpose-server options");
+  options.add_options()("help,h", "show this help")
+      ("address", po::value(&config.address)->default_value(config.address), "listen address")
+      ("port", po::value(&config.port)->default_value(7450), "listen port (0: ephemeral)")
+      ("threads", po::value(&config.threads)->default_value(config.threads), "io threads")
+      ("database", po::value(&database_file), "serialized database file (default: the built-in demo database)")
+      ("max-clients", po::value(&config.max_clients)->default_value(config.max_clients), "connection limit")
+      ("max-frame-bytes", po::value(&config.max_frame_bytes)->default_value(config.max_frame_bytes), "largest incoming frame")
+      ("handshake-timeout-ms", po::value(&handshake_ms)->default_value(handshake_ms), "connect -> Hello")
+      ("idle-timeout-ms", po::value(&idle_ms)->default_value(idle_ms), "close after this long without a message")
+      ("heartbeat-ms", po::value(&heartbeat_ms)->default_value(heartbeat_ms), "server ping interval when idle")
+      ("rate-limit", po::value(&config.rate_limit_per_s)->default_value(config.rate_limit_per_s), "messages/s per client")
+      ("rate-burst", po::value(&config.rate_burst)->default_value(config.rate_burst), "token bucket capacity")
+      ("max-send-queue-bytes", po::value(&config.max_send_queue_bytes)->default_value(config.max_send_queue_bytes),
+       "slow-consumer limit per client")
+      ("chunk-bytes", po::value(&config.database_chunk_bytes)->default_value(config.database_chunk_bytes),
+       "database download chunk size")
+      ("auth-token", po::value(&config.auth_token), "require this token in Hello")
+      ("stats-ms", po::value(&stats_ms)->default_value(stats_ms), "stats log interval (0: off)")
+      ("log-level", po::value(&log_level)->default_value(log_level), "trace|debug|info|warn|error|off");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, options), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    std::cerr << "interpose-server: " << e.what() << "\n" << options;
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << options;
+    return 0;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  config.handshake_timeout = server::Milliseconds(handshake_ms);
+  config.idle_timeout = server::Milliseconds(idle_ms);
+  config.heartbeat_interval = server::Milliseconds(heartbeat_ms);
+  config.stats_interval = server::Milliseconds(stats_ms);
+
+  std::string error;
+  std::shared_ptr<const server::DistributedDatabase> database;
+  if (database_file.empty()) {
+    database = server::DistributedDatabase::Create(server::make_demo_database(),
+                                                   {"demo", "built-in synthetic tracker-figure database", "interpose-server"},
+                                                   config.database_chunk_bytes, &error);
+  } else {
+    std::ifstream in(database_file, std::ios::binary);
+    if (!in) {
+      spdlog::error("event=database_error file={} error=\"cannot open\"", database_file);
+      return 1;
+    }
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    database = server::DistributedDatabase::FromBytes(bytes.str(), config.database_chunk_bytes, &error);
+  }
+  if (!database) {
+    spdlog::error("event=database_error error=\"{}\"", error);
+    return 1;
+  }
+
+  boost::asio::io_context io(static_cast<int>(config.threads));
+  server::Server srv(io, config, database);
+  if (!srv.start(&error)) {
+    spdlog::error("event=listen_error error=\"{}\"", error);
+    return 1;
+  }
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](boost::system::error_code ec, int signal) {
+    if (ec) return;
+    spdlog::info("event=shutdown signal={}", signal);
+    srv.stop();
+  });
+  std::vector<std::thread> threads;
+  for (unsigned i = 1; i < config.threads; ++i) threads.emplace_back([&] { io.run(); });
+  io.run();
+  for (auto& t : threads) t.join();
+  spdlog::info("event=stopped");
+  return 0;
+}

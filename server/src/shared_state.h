@@ -1,0 +1,82 @@
+#pragma once
+// Rooms, avatar ids and counters shared by every session (private to the
+// server library). One mutex guards the rooms; fan-out happens under it so
+// every member sees a room's updates in one order.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "interpose/server/config.h"
+#include "interpose/server/distributed_database.h"
+#include "interpose/server/server.h"
+#include "interpose/wire/protocol.h"
+
+namespace interpose::server {
+
+class Session;
+
+struct Counters {
+  std::atomic<std::uint64_t> clients{0}, accepted{0}, rejected_full{0}, messages_in{0}, messages_out{0},
+      bytes_in{0}, bytes_out{0}, database_bytes_served{0}, updates_relayed{0}, protocol_errors{0},
+      slow_consumers{0};
+};
+
+class SharedState : public std::enable_shared_from_this<SharedState> {
+ public:
+  SharedState(ServerConfig config, std::shared_ptr<const DistributedDatabase> database);
+
+  const ServerConfig& config() const { return config_; }
+  const DistributedDatabase& database() const { return *database_; }
+  Counters& counters() { return counters_; }
+  // Server clock: steady time since construction.
+  std::uint64_t now_ms() const;
+  std::uint64_t now_us() const;
+  std::uint32_t next_avatar_id() { return next_avatar_.fetch_add(1); }
+
+  // Session registry (for max_clients and shutdown).
+  bool add_session(const std::shared_ptr<Session>& session);
+  void remove_session(Session* session);
+  std::vector<std::shared_ptr<Session>> sessions();
+
+  // Adds the session's avatar to `room`; fills *joined with the snapshot and
+  // tells the other members.
+  void join(const std::shared_ptr<Session>& session, const std::string& room, pb::Joined* joined);
+  // Removes the avatar from its room (no-op if it is in none) and tells the others.
+  void leave(Session* session, const std::string& reason);
+  // Stores the (validated) update as the avatar's current state and delivers
+  // it to every other member.
+  void relay_update(Session* from, const pb::ParameterUpdate& update);
+  void relay_checksum(Session* from, const pb::PoseChecksum& checksum);
+
+ private:
+  struct Member {
+    std::weak_ptr<Session> session;
+    Session* raw = nullptr;
+    bool has_update = false;
+    pb::ParameterUpdate last;
+  };
+  struct Room {
+    std::unordered_map<std::uint32_t, Member> members;  // by avatar id
+  };
+  void broadcast_locked(Room& room, std::uint32_t except_avatar, const std::shared_ptr<const std::string>& frame);
+
+  ServerConfig config_;
+  std::shared_ptr<const DistributedDatabase> database_;
+  Counters counters_;
+  const std::chrono::steady_clock::time_point epoch_;
+  std::atomic<std::uint32_t> next_avatar_{1};
+
+  std::mutex sessions_mutex_;
+  std::unordered_map<Session*, std::weak_ptr<Session>> sessions_;
+
+  std::mutex rooms_mutex_;
+  std::unordered_map<std::string, Room> rooms_;
+};
+
+}  // namespace interpose::server

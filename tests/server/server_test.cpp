@@ -1,0 +1,207 @@
+// Integration tests of interpose-server over real loopback sockets.
+#include <gtest/gtest.h>
+
+#include "interpose/wire/database_codec.h"
+#include "interpose/wire/digest.h"
+#include "net_test_support.h"
+
+namespace interpose::testing {
+namespace {
+
+TEST(Server, HandshakeReturnsManifestOfTheServedDatabase) {
+  TestServer server;
+  RawClient client(server.port());
+  const pb::Welcome welcome = client.handshake();
+  EXPECT_EQ(welcome.protocol_version(), wire::kProtocolVersion);
+  EXPECT_FALSE(welcome.database_cached());
+  const std::string& bytes = server.database().bytes();
+  EXPECT_EQ(welcome.manifest().id(), wire::sha256_bytes(bytes));
+  EXPECT_EQ(welcome.manifest().size(), bytes.size());
+  EXPECT_EQ(welcome.manifest().chunk_count(), (bytes.size() + 4095) / 4096);
+  EXPECT_EQ(welcome.manifest().chunk_sha256_size(), static_cast<int>(welcome.manifest().chunk_count()));
+}
+
+TEST(Server, DatabaseDownloadIsCompleteAndVerifies) {
+  TestServer server;
+  RawClient client(server.port());
+  const pb::Welcome welcome = client.handshake();
+  pb::Envelope request;
+  request.mutable_database_request()->set_id(welcome.manifest().id());
+  client.send(request);
+  std::string bytes;
+  for (std::uint32_t i = 0; i < welcome.manifest().chunk_count(); ++i) {
+    auto chunk = client.receive_body(pb::Envelope::kDatabaseChunk);
+    ASSERT_TRUE(chunk) << "chunk " << i;
+    ASSERT_EQ(chunk->database_chunk().index(), i);
+    EXPECT_EQ(wire::sha256_bytes(chunk->database_chunk().data()), welcome.manifest().chunk_sha256(static_cast<int>(i)));
+    bytes += chunk->database_chunk().data();
+  }
+  EXPECT_EQ(wire::sha256_bytes(bytes), welcome.manifest().id());
+  std::string error;
+  EXPECT_TRUE(wire::parse_database(bytes, &error)) << error;
+  EXPECT_EQ(server.server().stats().database_bytes_served, bytes.size());
+}
+
+TEST(Server, OfferingTheCachedIdSendsNoDatabaseBytes) {
+  TestServer server;
+  RawClient client(server.port());
+  const pb::Welcome welcome = client.handshake(server.database().id());
+  EXPECT_TRUE(welcome.database_cached());
+  client.join();
+  EXPECT_EQ(server.server().stats().database_bytes_served, 0u);
+}
+
+TEST(Server, DownloadResumesFromTheRequestedChunk) {
+  TestServer server(test_config(), test_database(1024));
+  ASSERT_GE(server.database().chunk_count(), 3u);
+  RawClient client(server.port());
+  const pb::Welcome welcome = client.handshake();
+  pb::Envelope request;
+  request.mutable_database_request()->set_id(welcome.manifest().id());
+  request.mutable_database_request()->set_first_chunk(2);
+  client.send(request);
+  std::size_t payload = 0;
+  for (std::uint32_t i = 2; i < welcome.manifest().chunk_count(); ++i) {
+    auto chunk = client.receive_body(pb::Envelope::kDatabaseChunk);
+    ASSERT_TRUE(chunk);
+    EXPECT_EQ(chunk->database_chunk().index(), i);
+    payload += chunk->database_chunk().data().size();
+  }
+  EXPECT_EQ(payload, server.database().bytes().size() - 2 * 1024);
+  EXPECT_EQ(server.server().stats().database_bytes_served, payload);
+}
+
+TEST(Server, BadDatabaseRequestIsAnswered) {
+  TestServer server;
+  RawClient client(server.port());
+  client.handshake();
+  pb::Envelope request;
+  request.mutable_database_request()->set_id(std::string(32, 'x'));
+  client.send(request);
+  auto error = client.receive_body(pb::Envelope::kError);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->error().code(), pb::ERROR_BAD_DATABASE_REQUEST);
+}
+
+TEST(Server, ParametersAreRelayedToEveryOtherMemberWithServerIdAndTime) {
+  TestServer server;
+  RawClient a(server.port()), b(server.port()), c(server.port());
+  const std::string& id = server.database().id();
+  a.enter(id);
+  b.enter(id);
+  c.enter(id);
+  EXPECT_NE(a.avatar(), b.avatar());
+  EXPECT_NE(b.avatar(), c.avatar());
+  a.send(reach_update(-0.3f, 1.2f, 0.4f));
+  for (RawClient* r : {&b, &c}) {
+    auto e = r->receive_body(pb::Envelope::kUpdate);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->update().avatar(), a.avatar());
+    EXPECT_GT(e->update().start_ms(), 0u);
+    EXPECT_LE(e->update().start_ms(), server.server().now_ms());
+    EXPECT_EQ(e->update().reach_pose().x_mm(), -300);
+    EXPECT_EQ(e->update().reach_pose().y_mm(), 1200);
+    EXPECT_EQ(e->update().reach_pose().z_mm(), 400);
+  }
+  // The sender gets no echo: the next thing it sees is the answer to a ping.
+  pb::Envelope ping;
+  ping.mutable_ping()->set_client_time_us(42);
+  a.send(ping);
+  for (;;) {
+    auto next = a.receive();
+    ASSERT_TRUE(next);
+    ASSERT_FALSE(next->has_update()) << "the sender got its own update back";
+    if (next->has_pong()) {
+      EXPECT_EQ(next->pong().client_time_us(), 42u);
+      break;
+    }
+  }
+}
+
+TEST(Server, RoomsAreSeparate) {
+  TestServer server;
+  const std::string& id = server.database().id();
+  RawClient a(server.port()), b(server.port()), other(server.port());
+  a.enter(id, "one");
+  b.enter(id, "one");
+  other.enter(id, "two");
+  a.send(reach_update(-0.3f, 1.2f, 0.4f));
+  ASSERT_TRUE(b.receive_body(pb::Envelope::kUpdate));
+  pb::Envelope ping;
+  ping.mutable_ping();
+  other.send(ping);
+  for (;;) {
+    auto next = other.receive();
+    ASSERT_TRUE(next);
+    ASSERT_FALSE(next->has_update()) << "room two received: " << next->DebugString();
+    if (next->has_pong()) break;
+  }
+}
+
+TEST(Server, LateJoinerGetsTheCurrentStateOfTheRoom) {
+  TestServer server;
+  const std::string& id = server.database().id();
+  RawClient a(server.port()), b(server.port()), observer(server.port());
+  a.enter(id);
+  b.enter(id);
+  observer.enter(id);
+  a.send(reach_update(-0.3f, 1.0f, 0.4f));
+  a.send(reach_update(-0.2f, 1.1f, 0.3f));  // only the latest counts
+  ASSERT_TRUE(observer.receive_body(pb::Envelope::kUpdate));
+  ASSERT_TRUE(observer.receive_body(pb::Envelope::kUpdate));
+  RawClient late(server.port());
+  late.handshake(id);
+  const pb::Joined joined = late.join();
+  EXPECT_EQ(joined.members_size(), 3);
+  ASSERT_EQ(joined.snapshot_size(), 1);  // b never sent anything
+  EXPECT_EQ(joined.snapshot(0).avatar(), a.avatar());
+  EXPECT_EQ(joined.snapshot(0).reach_pose().x_mm(), -200);
+  EXPECT_EQ(joined.snapshot(0).reach_pose().y_mm(), 1100);
+  EXPECT_GT(joined.snapshot(0).start_ms(), 0u);
+}
+
+TEST(Server, MembersLearnWhoJoinsAndLeaves) {
+  TestServer server;
+  const std::string& id = server.database().id();
+  RawClient observer(server.port());
+  observer.enter(id);
+  std::uint32_t joined_id = 0;
+  {
+    RawClient guest(server.port());
+    joined_id = guest.enter(id);
+    auto joined = observer.receive_body(pb::Envelope::kAvatarJoined);
+    ASSERT_TRUE(joined);
+    EXPECT_EQ(joined->avatar_joined().avatar(), joined_id);
+  }
+  auto left = observer.receive_body(pb::Envelope::kAvatarLeft);
+  ASSERT_TRUE(left);
+  EXPECT_EQ(left->avatar_left().avatar(), joined_id);
+  EXPECT_FALSE(left->avatar_left().reason().empty());
+}
+
+TEST(Server, UpdateBeforeJoinIsAnError) {
+  TestServer server;
+  RawClient client(server.port());
+  client.handshake(server.database().id());
+  client.send(reach_update(-0.3f, 1.0f, 0.4f));
+  auto error = client.receive_body(pb::Envelope::kError);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->error().code(), pb::ERROR_UNEXPECTED_MESSAGE);
+  EXPECT_FALSE(error->error().fatal());
+}
+
+TEST(Server, GracefulStopTellsEveryClient) {
+  auto server = std::make_unique<TestServer>();
+  RawClient a(server->port()), b(server->port());
+  a.enter(server->database().id());
+  b.handshake();
+  server->server().stop();
+  for (RawClient* c : {&a, &b}) {
+    EXPECT_TRUE(c->wait_closed());
+    ASSERT_TRUE(c->last_error());
+    EXPECT_EQ(c->last_error()->code(), pb::ERROR_SHUTTING_DOWN);
+  }
+}
+
+}  // namespace
+}  // namespace interpose::testing
