@@ -1,0 +1,48 @@
+#pragma once
+// Gait playback (paper section 5, "walk cycle at any slope"): a cycle grid
+// (MotionKind::kCycle) played continuously while its parameters change.
+//
+//  - Phase: the normalized time in [0, 1) is the state, not the time in
+//    seconds, so a parameter change keeps the figure at the same point of its
+//    stride. Each step advances it by dt / D, where D is the duration
+//    interpolated for the current parameters (the cycle speeds up or slows
+//    down smoothly as the slope changes).
+//  - Root progression: cycle poses are stored relative to the start of the
+//    cycle (motion_synthesis.h). Each completed cycle adds the current
+//    window's interpolated cycle displacement to root_offset, and the output
+//    pose is the cycle pose translated by root_offset, so the figure moves
+//    forward and up or down a slope continuously, with no jump at the wrap.
+//
+// GaitState is plain data (what a server sends a client to resume a walk).
+// GaitStepJob owns nothing and never allocates.
+
+#include <cstdint>
+
+#include "interpose/motion/math.h"
+#include "interpose/motion/pose.h"
+#include "interpose/synthesis/motion_window.h"
+
+namespace interpose::synthesis {
+
+struct GaitState {
+  double phase = 0.0;              // normalized time in [0, 1)
+  motion::Vec3 root_offset{0.0f};  // world offset of the current cycle's start, metres
+  std::uint64_t completed_cycles = 0;
+};
+
+struct GaitStepJob {
+  const MotionWindow* window = nullptr;  // current parameters; a kCycle grid
+  double dt_seconds = 0.0;               // finite, >= 0 (0 re-evaluates the current pose)
+  GaitState* state = nullptr;            // in/out
+  motion::PoseView output;               // world pose, window->segment_count segments
+
+  // Fails on: null or invalid window, a grid that is not a cycle, dt not
+  // finite or negative, null state, state phase outside [0, 1) or root offset
+  // not finite, null output or wrong segment count. On failure the state is
+  // unchanged.
+  JobStatus Validate() const;
+  // Advances the state, then writes the pose at the new phase.
+  JobStatus Run() const;
+};
+
+}  // namespace interpose::synthesis

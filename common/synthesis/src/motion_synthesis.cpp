@@ -1,0 +1,292 @@
+#include "interpose/synthesis/motion_synthesis.h"
+
+#include <bit>
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "interpose/motion/pyramid.h"
+#include "interpose/motion/sample_lookup.h"
+
+namespace interpose::synthesis {
+
+namespace {
+
+using motion::kBlockFloats;
+using motion::kLanes;
+using motion::kPx;
+using motion::kPz;
+using motion::kQw;
+using motion::kQx;
+
+using v8f = float __attribute__((vector_size(32)));
+using v8i = int __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline v8f load(const float* p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline v8f splat(float s) { return v8f{} + s; }
+
+// One 8-segment block held in registers: position rows x, y, z and
+// quaternion rows x, y, z, w (pose.h component order).
+struct Block {
+  v8f p[3];
+  v8f q[4];
+};
+
+[[gnu::always_inline]] inline Block load_block(const float* data) {
+  Block b;
+  for (std::size_t c = 0; c < 3; ++c) b.p[c] = load(data + (kPx + c) * kLanes);
+  for (std::size_t c = 0; c < 4; ++c) b.q[c] = load(data + (kQx + c) * kLanes);
+  return b;
+}
+
+[[gnu::always_inline]] inline void store_block(float* data, const Block& b) {
+  for (std::size_t c = 0; c < 3; ++c) store(data + (kPx + c) * kLanes, b.p[c]);
+  for (std::size_t c = 0; c < 4; ++c) store(data + (kQx + c) * kLanes, b.q[c]);
+}
+
+[[gnu::always_inline]] inline v8f flip_sign(v8f v, v8i sign) { return std::bit_cast<v8f>(std::bit_cast<v8i>(v) ^ sign); }
+
+// Time blend of one block of one corner motion. Positions: a + alpha (b - a),
+// b first shifted by the corner's cycle displacement in the active lanes when
+// kShift (the wrap interval of a cycle). Orientations: nlerp along the
+// shortest arc,
+//   q = ((1 - alpha) a + alpha s b) / m,   s = sign(a.b),
+// where for unit a, b the length is exactly m = sqrt(1 - x) with
+// x = 2 alpha (1 - alpha) (1 - |a.b|). 1 / m is evaluated as the series
+// 1 + x / 2 + 3 x^2 / 8 (truncation error 5 x^3 / 16 + ...): neighbouring
+// samples are close, so x is small (x <= 0.017 for samples 30 degrees apart,
+// length error 2e-6), and it costs three multiplies and adds instead of a
+// square root and a division. Whatever length error remains only scales the
+// operands of the next pyramid level; the pyramid output is renormalized.
+template <bool kShift>
+[[gnu::always_inline]] inline Block time_blend(const float* a_data, const float* b_data, float alpha, float blend_k,
+                                               const v8f* shift) {
+  const Block a = load_block(a_data);
+  Block b = load_block(b_data);
+  if constexpr (kShift)
+    for (std::size_t c = 0; c < 3; ++c) b.p[c] += shift[c];
+  Block out;
+  for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
+  const v8f dot = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3];
+  const v8i sign = std::bit_cast<v8i>(dot) & static_cast<int>(0x80000000u);
+  const v8f x = blend_k * (1.0f - flip_sign(dot, sign));
+  const v8f inv_length = 1.0f + x * (0.5f + x * 0.375f);
+  const v8f wa = (1.0f - alpha) * inv_length;
+  const v8f wb = flip_sign(alpha * inv_length, sign);
+  for (std::size_t c = 0; c < 4; ++c) out.q[c] = wa * a.q[c] + wb * b.q[c];
+  return out;
+}
+
+// Eberly's series slerp of one block along one pyramid dimension, the same
+// arithmetic in the same order as the motion core's pyramid (pyramid.cpp):
+// lerp positions, shortest-arc sign rule, weights as polynomials in
+// (cos theta - 1) with the per-dimension coefficients of PyramidWeights. The
+// inputs are time-blended samples of a Database (validated by
+// Database::Create), so the core's raw-corner checks are not repeated.
+constexpr std::size_t kTerms = motion::PyramidWeights::kTerms;
+
+[[gnu::always_inline]] inline v8f horner(const std::array<float, kTerms>& c, v8f y) {
+  v8f r = splat(c[kTerms - 1]);
+  for (std::size_t i = kTerms - 1; i-- > 0;) r = r * y + c[i];
+  return r;
+}
+
+[[gnu::always_inline]] inline Block slerp(const Block& a, const Block& b, float u,
+                                          const std::array<float, kTerms>& c0, const std::array<float, kTerms>& c1) {
+  Block out;
+  for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + u * (b.p[c] - a.p[c]);
+  const v8f dot = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3];
+  const v8i sign = std::bit_cast<v8i>(dot) & static_cast<int>(0x80000000u);
+  const v8f y = flip_sign(dot, sign) - 1.0f;
+  const v8f w0 = horner(c0, y);
+  const v8f w1 = horner(c1, y);
+  for (std::size_t c = 0; c < 4; ++c) out.q[c] = w0 * a.q[c] + w1 * flip_sign(b.q[c], sign);
+  return out;
+}
+
+[[gnu::always_inline]] inline void normalize_store(float* data, Block b) {
+  const v8f n2 = b.q[0] * b.q[0] + b.q[1] * b.q[1] + b.q[2] * b.q[2] + b.q[3] * b.q[3];
+  v8f n;
+  for (std::size_t l = 0; l < kLanes; ++l) n[l] = std::sqrt(n2[l]);
+  const v8f inv = 1.0f / n;
+  for (std::size_t c = 0; c < 4; ++c) b.q[c] *= inv;
+  store_block(data, b);
+}
+
+// Level 0 of one block: time-blend the two corners of each pair, then
+// interpolate the pair along dimension 0.
+template <bool kShift>
+[[gnu::always_inline]] inline void level0(const MotionWindow& window, const motion::PyramidWeights& w,
+                                          std::size_t block_offset, std::size_t offset0, std::size_t offset1,
+                                          float alpha, float blend_k, std::size_t active, Block* results) {
+  const std::size_t pairs = window.location.corner_count() / 2;
+  v8f shift[2][3] = {};
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if constexpr (kShift) {
+      for (std::size_t side = 0; side < 2; ++side) {
+        const motion::Vec3 d = window.grid->cycle_displacements[window.location.corner_nodes[2 * k + side]];
+        for (std::size_t l = 0; l < active; ++l) shift[side][0][l] = d.x, shift[side][1][l] = d.y, shift[side][2][l] = d.z;
+      }
+    }
+    const float* a = window.corner_motion[2 * k] + block_offset;
+    const float* b = window.corner_motion[2 * k + 1] + block_offset;
+    const Block ta = time_blend<kShift>(a + offset0, a + offset1, alpha, blend_k, shift[0]);
+    const Block tb = time_blend<kShift>(b + offset0, b + offset1, alpha, blend_k, shift[1]);
+    results[k] = slerp(ta, tb, w.u[0], w.c0[0], w.c1[0]);
+  }
+}
+
+// Time blend of every corner, then the pose pyramid, block by block (8
+// segments at a time, so all intermediate data stays in registers or L1).
+// Inlined into two entry points (AVX2 and baseline x86-64) with identical
+// arithmetic.
+[[gnu::always_inline]] inline void synthesize_impl(const MotionWindow& window, double normalized_time,
+                                                   motion::PoseView output) {
+  const motion::MotionGrid& grid = *window.grid;
+  const motion::SampleLookup at = motion::lookup_sample(normalized_time, grid.sample_count, grid.sample_policy());
+  const std::size_t floats = window.floats_per_pose;
+  const std::size_t offset0 = at.index0 * floats;
+  const std::size_t offset1 = at.index1 * floats;
+  // The wrap interval of a cycle blends towards sample 0 of the next cycle.
+  const bool shift_next = grid.kind == motion::MotionKind::kCycle && at.index1 < at.index0 &&
+                          !grid.cycle_displacements.empty();
+  const std::size_t p = window.weights.dimensions;
+  const std::size_t blocks = motion::block_count(window.segment_count);
+  const motion::PyramidWeights w = window.weights;  // a local copy: provably not aliased by the stores
+  const float blend_k = 2.0f * at.alpha * (1.0f - at.alpha);
+  Block level[motion::kMaxCorners / 2];
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t block_offset = blk * kBlockFloats;
+    const std::size_t active = blk + 1 == blocks ? window.segment_count - blk * kLanes : kLanes;
+    if (shift_next)
+      level0<true>(window, w, block_offset, offset0, offset1, at.alpha, blend_k, active, level);
+    else
+      level0<false>(window, w, block_offset, offset0, offset1, at.alpha, blend_k, active, level);
+    std::size_t count = window.location.corner_count() / 2;
+    for (std::size_t d = 1; d < p; ++d, count /= 2)
+      for (std::size_t k = 0; k < count / 2; ++k) level[k] = slerp(level[2 * k], level[2 * k + 1], w.u[d], w.c0[d], w.c1[d]);
+    normalize_store(output.data + block_offset, level[0]);
+  }
+}
+
+[[gnu::target("arch=x86-64-v3")]] void synthesize_x86_64_v3(const MotionWindow& window, double normalized_time,
+                                                              motion::PoseView output) {
+  synthesize_impl(window, normalized_time, output);
+}
+
+void synthesize_baseline(const MotionWindow& window, double normalized_time, motion::PoseView output) {
+  synthesize_impl(window, normalized_time, output);
+}
+
+using SynthesizeFn = void (*)(const MotionWindow&, double, motion::PoseView);
+
+// Chosen once per process from the CPU's features.
+SynthesizeFn dispatched_synthesize() {
+  static const SynthesizeFn fn = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("x86-64-v3") ? &synthesize_x86_64_v3 : &synthesize_baseline;
+  }();
+  return fn;
+}
+
+void synthesize(const MotionWindow& window, double normalized_time, motion::PoseView output) {
+  dispatched_synthesize()(window, normalized_time, output);
+}
+
+JobStatus validate_window(const MotionWindow* window) {
+  if (window == nullptr) return JobStatus::Fail("synthesis: window is null");
+  if (!window->valid()) return JobStatus::Fail("synthesis: window is not computed (use MotionWindow::Compute)");
+  return JobStatus::Ok();
+}
+
+bool overlaps_grid(const MotionWindow& window, const float* data, std::size_t count) {
+  const std::vector<float>& poses = window.grid->poses;
+  const float* begin = poses.data();
+  const float* end = begin + poses.size();
+  return data < end && begin < data + count;
+}
+
+JobStatus validate_output(const MotionWindow& window, motion::PoseView output) {
+  if (output.data == nullptr) return JobStatus::Fail("synthesis: output pose data is null");
+  if (output.segment_count != window.segment_count)
+    return JobStatus::Fail("synthesis: output segment count differs from the window's");
+  if (overlaps_grid(window, output.data, window.floats_per_pose))
+    return JobStatus::Fail("synthesis: output overlaps the grid's pose storage");
+  return JobStatus::Ok();
+}
+
+}  // namespace
+
+JobStatus MotionFrameJob::Validate() const {
+  if (const JobStatus s = validate_window(window); !s) return s;
+  if (!std::isfinite(time_seconds)) return JobStatus::Fail("MotionFrameJob: time is not finite");
+  return validate_output(*window, output);
+}
+
+JobStatus MotionFrameJob::Run() const {
+  if (const JobStatus s = Validate(); !s) return s;
+  // Static poses have duration 0 and one sample: every time is that sample.
+  const double normalized = window->duration > 0.0f ? time_seconds / window->duration : 0.0;
+  synthesize(*window, normalized, output);
+  return JobStatus::Ok();
+}
+
+JobStatus MotionPhaseJob::Validate() const {
+  if (const JobStatus s = validate_window(window); !s) return s;
+  if (!std::isfinite(normalized_time)) return JobStatus::Fail("MotionPhaseJob: normalized time is not finite");
+  return validate_output(*window, output);
+}
+
+JobStatus MotionPhaseJob::Run() const {
+  if (const JobStatus s = Validate(); !s) return s;
+  synthesize(*window, normalized_time, output);
+  return JobStatus::Ok();
+}
+
+JobStatus run_motion_frame_baseline_for_testing(const MotionFrameJob& job) {
+  if (const JobStatus s = job.Validate(); !s) return s;
+  const double normalized = job.window->duration > 0.0f ? job.time_seconds / job.window->duration : 0.0;
+  synthesize_baseline(*job.window, normalized, job.output);
+  return JobStatus::Ok();
+}
+
+std::size_t finite_motion_frame_count(double duration_seconds, double frame_rate_hz) {
+  if (!std::isfinite(duration_seconds) || duration_seconds < 0.0) return 0;
+  if (!std::isfinite(frame_rate_hz) || !(frame_rate_hz > 0.0)) return 0;
+  const double frames = std::floor(duration_seconds * frame_rate_hz + 1e-9);
+  if (!(frames < 1e12)) return 0;
+  return static_cast<std::size_t>(frames) + 1;
+}
+
+JobStatus MotionClipJob::Validate() const {
+  if (const JobStatus s = validate_window(window); !s) return s;
+  if (!std::isfinite(frame_rate_hz) || !(frame_rate_hz > 0.0))
+    return JobStatus::Fail("MotionClipJob: frame rate must be finite and > 0");
+  if (!std::isfinite(start_seconds)) return JobStatus::Fail("MotionClipJob: start time is not finite");
+  if (frame_count == 0) return JobStatus::Fail("MotionClipJob: frame count is 0");
+  if (output.data() == nullptr) return JobStatus::Fail("MotionClipJob: output is null");
+  if (output.size() / window->floats_per_pose < frame_count)
+    return JobStatus::Fail("MotionClipJob: output holds fewer than frame_count poses");
+  if (overlaps_grid(*window, output.data(), frame_count * window->floats_per_pose))
+    return JobStatus::Fail("MotionClipJob: output overlaps the grid's pose storage");
+  return JobStatus::Ok();
+}
+
+JobStatus MotionClipJob::Run() const {
+  if (const JobStatus s = Validate(); !s) return s;
+  const std::size_t floats = window->floats_per_pose;
+  for (std::size_t k = 0; k < frame_count; ++k) {
+    // Same expressions as MotionFrameJob, so frame k is bit-identical to it.
+    const double time = start_seconds + static_cast<double>(k) / frame_rate_hz;
+    const double normalized = window->duration > 0.0f ? time / window->duration : 0.0;
+    synthesize(*window, normalized, {output.data() + k * floats, window->segment_count});
+  }
+  return JobStatus::Ok();
+}
+
+}  // namespace interpose::synthesis

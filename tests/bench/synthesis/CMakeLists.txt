@@ -1,0 +1,2 @@
+interpose_add_benchmark(interpose_bench_synthesis SOURCES synthesis_bench.cpp LIBS interpose::synthesis)
+target_include_directories(interpose_bench_synthesis PRIVATE ${PROJECT_SOURCE_DIR}/tests/common/synthesis)
