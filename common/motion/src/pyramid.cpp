@@ -29,114 +29,144 @@ void series_coefficients(double t, std::array<float, kTerms>& out) {
 using v8f = float __attribute__((vector_size(32)));
 using v8i = int __attribute__((vector_size(32)));
 
-[[gnu::always_inline]] inline v8f load(const float* p) {
+#define INTERPOSE_INLINE [[gnu::always_inline]] inline
+
+// One component row (8 segments) of a pose block.
+INTERPOSE_INLINE v8f load_row(const float* block, std::size_t row) {
   v8f v;
-  std::memcpy(&v, p, sizeof v);
+  std::memcpy(&v, block + row * kLanes, sizeof v);
   return v;
 }
-[[gnu::always_inline]] inline void store(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
-[[gnu::always_inline]] inline v8f splat(float s) { return v8f{} + s; }
+INTERPOSE_INLINE void store_row(float* block, std::size_t row, v8f v) {
+  std::memcpy(block + row * kLanes, &v, sizeof v);
+}
+INTERPOSE_INLINE v8f splat(float s) {
+  v8f v;
+  for (std::size_t i = 0; i < kLanes; ++i) v[i] = s;
+  return v;
+}
+INTERPOSE_INLINE v8i bits(v8f v) { return reinterpret_cast<v8i>(v); }
+INTERPOSE_INLINE v8f from_bits(v8i v) { return reinterpret_cast<v8f>(v); }
+INTERPOSE_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
 
-[[gnu::always_inline]] inline v8f horner(const std::array<float, kTerms>& c, v8f y) {
-  v8f r = splat(c[kTerms - 1]);
-  for (std::size_t i = kTerms - 1; i-- > 0;) r = r * y + c[i];
-  return r;
+// Estrin's scheme for the kTerms = 8 series: the same 7 multiplies and 7 adds
+// as Horner, but a dependency chain of 3 steps instead of 7.
+static_assert(kTerms == 8, "estrin() is written out for 8 terms");
+INTERPOSE_INLINE v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
+  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y, p67 = c[6] + c[7] * y;
+  return (p01 + p23 * y2) + (p45 + p67 * y2) * y4;
 }
 
-struct DimensionWeights {
-  float u;
-  const std::array<float, kTerms>* c0;
-  const std::array<float, kTerms>* c1;
+// Input checks accumulated over a whole Run, tested once at the end: the
+// largest |(|q|^2 - 1)| of the corner quaternions and the largest |position|
+// of the output, as the integer bits of non-negative floats (which order like
+// the floats and put NaN above infinity).
+struct Checks {
+  v8i quat_deviation{};
+  v8i position_magnitude{};
+  v8i zero_norm{};
 };
 
-// One pairwise interpolation of an 8-segment block: lerp positions, series
-// slerp orientations (shortest arc). `bad` collects lanes whose inputs are not
-// unit quaternions when `check` is set (first pyramid level: raw corners).
+INTERPOSE_INLINE void check_unit(v8f x, v8f y, v8f z, v8f w, Checks& checks) {
+  const v8f deviation = ((x * x + y * y) + (z * z + w * w)) - 1.0f;
+  checks.quat_deviation = max_int(checks.quat_deviation, bits(deviation) & 0x7fffffff);
+}
+
+// One pyramid level's weights, broadcast once per Run so the hot loop reads
+// whole vectors (a per-use broadcast from a scalar costs shuffles).
+struct Level {
+  v8f u;
+  v8f c0[kTerms];  // polynomial coefficients of the lower operand's weight
+  v8f c1[kTerms];  // and of the upper operand's
+};
+
+// One pairwise interpolation of a block: lerp positions; series slerp of the
+// orientations along the shortest arc. With kCheck (pyramid level 0, the raw
+// corners) both operands' unit length is checked.
 template <bool kCheck>
-[[gnu::always_inline]] inline void interpolate_block(const float* a, const float* b, const DimensionWeights& w, float* out, v8i& bad) {
-  const v8f u = splat(w.u);
-  for (std::size_t c = kPx; c <= kPz; ++c) {
-    const v8f pa = load(a + c * kLanes);
-    const v8f pb = load(b + c * kLanes);
-    store(out + c * kLanes, pa + u * (pb - pa));
-  }
-  const v8f ax = load(a + kQx * kLanes), ay = load(a + kQy * kLanes), az = load(a + kQz * kLanes),
-            aw = load(a + kQw * kLanes);
-  v8f bx = load(b + kQx * kLanes), by = load(b + kQy * kLanes), bz = load(b + kQz * kLanes),
-      bw = load(b + kQw * kLanes);
+INTERPOSE_INLINE void interpolate(const float* a, const float* b, float* out, const Level& level, Checks& checks) {
+  const v8f ax = load_row(a, kQx), ay = load_row(a, kQy), az = load_row(a, kQz), aw = load_row(a, kQw);
+  const v8f bx = load_row(b, kQx), by = load_row(b, kQy), bz = load_row(b, kQz), bw = load_row(b, kQw);
+  const v8f pa[3] = {load_row(a, kPx), load_row(a, kPy), load_row(a, kPz)};
+  const v8f pb[3] = {load_row(b, kPx), load_row(b, kPy), load_row(b, kPz)};
   if constexpr (kCheck) {
-    const v8f na = ax * ax + ay * ay + az * az + aw * aw - 1.0f;
-    const v8f nb = bx * bx + by * by + bz * bz + bw * bw - 1.0f;
-    const v8f tol = splat(kUnitQuatTolerance);
-    // !(|n| <= tol) also flags NaN.
-    bad |= ~((na <= tol) & (na >= -tol)) | ~((nb <= tol) & (nb >= -tol));
+    check_unit(ax, ay, az, aw, checks);
+    check_unit(bx, by, bz, bw, checks);
   }
-  const v8f dot = ax * bx + ay * by + az * bz + aw * bw;
-  // Shortest arc: where dot < 0, flip the sign bit of b and of dot.
-  const v8i sign = std::bit_cast<v8i>(dot) & static_cast<int>(0x80000000u);
-  const v8f x = std::bit_cast<v8f>(std::bit_cast<v8i>(dot) ^ sign);
-  auto flip = [&sign](v8f v) { return std::bit_cast<v8f>(std::bit_cast<v8i>(v) ^ sign); };
-  bx = flip(bx), by = flip(by), bz = flip(bz), bw = flip(bw);
-  const v8f y = x - 1.0f;
-  const v8f w0 = horner(*w.c0, y);
-  const v8f w1 = horner(*w.c1, y);
-  store(out + kQx * kLanes, w0 * ax + w1 * bx);
-  store(out + kQy * kLanes, w0 * ay + w1 * by);
-  store(out + kQz * kLanes, w0 * az + w1 * bz);
-  store(out + kQw * kLanes, w0 * aw + w1 * bw);
+  const v8f dot = (ax * bx + ay * by) + (az * bz + aw * bw);
+  // Shortest arc: where dot < 0 use -b, i.e. |dot| and a negated b weight.
+  const v8i sign = bits(dot) & static_cast<int>(0x80000000u);
+  const v8f y = from_bits(bits(dot) ^ sign) - 1.0f;  // cos(theta) - 1 in [-1, 0]
+  const v8f y2 = y * y, y4 = y2 * y2;
+  const v8f w0 = estrin(level.c0, y, y2, y4);
+  const v8f w1 = from_bits(bits(estrin(level.c1, y, y2, y4)) ^ sign);
+  // All loads happen before the first store: `out` may be `a` or `b`.
+  for (std::size_t c = 0; c < 3; ++c) store_row(out, kPx + c, pa[c] + level.u * (pb[c] - pa[c]));
+  store_row(out, kQx, w0 * ax + w1 * bx);
+  store_row(out, kQy, w0 * ay + w1 * by);
+  store_row(out, kQz, w0 * az + w1 * bz);
+  store_row(out, kQw, w0 * aw + w1 * bw);
 }
 
-[[gnu::always_inline]] inline void normalize_block(float* block, v8i& bad) {
-  v8f q[4];
-  for (std::size_t i = 0; i < 4; ++i) q[i] = load(block + (kQx + i) * kLanes);
-  const v8f n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-  v8f n;
-  for (std::size_t l = 0; l < kLanes; ++l) n[l] = std::sqrt(n2[l]);
-  const v8f inv = 1.0f / n;
-  for (std::size_t i = 0; i < 4; ++i) store(block + (kQx + i) * kLanes, q[i] * inv);
-  for (std::size_t c = kPx; c <= kPz; ++c) {
-    const v8f p = load(block + c * kLanes);
-    bad |= ~((p - p) == 0.0f);  // NaN or infinity
-  }
-  bad |= ~(n2 > 0.0f);
+// Unit-length output orientations; output positions checked finite (a
+// non-finite corner position propagates to the output whatever its weight).
+INTERPOSE_INLINE void finish(float* out, Checks& checks) {
+  const v8f qx = load_row(out, kQx), qy = load_row(out, kQy), qz = load_row(out, kQz), qw = load_row(out, kQw);
+  const v8f n2 = (qx * qx + qy * qy) + (qz * qz + qw * qw);
+  v8f norm;
+  for (std::size_t l = 0; l < kLanes; ++l) norm[l] = __builtin_sqrtf(n2[l]);
+  const v8f inv = 1.0f / norm;
+  store_row(out, kQx, qx * inv);
+  store_row(out, kQy, qy * inv);
+  store_row(out, kQz, qz * inv);
+  store_row(out, kQw, qw * inv);
+  for (std::size_t c = kPx; c <= kPz; ++c)
+    checks.position_magnitude = max_int(checks.position_magnitude, bits(load_row(out, c)) & 0x7fffffff);
+  checks.zero_norm |= ~(n2 > 0.0f);
 }
 
-// The whole pyramid for every block. Inlined into two entry points compiled
-// for x86-64-v3 (AVX2) and for baseline x86-64 (SSE2); the arithmetic is the
-// same IEEE operations in the same order in both, so their results are
-// bit-identical.
-[[gnu::always_inline]] inline bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights,
-                                                    PoseView output) {
+INTERPOSE_INLINE bool passed(const Checks& checks) {
+  const v8i bad = (checks.quat_deviation > std::bit_cast<int>(kUnitQuatTolerance)) |
+                  (checks.position_magnitude >= 0x7f800000) | checks.zero_norm;
+  int any = 0;
+  for (std::size_t l = 0; l < kLanes; ++l) any |= bad[l];
+  return any == 0;
+}
+
+// The whole pose, block by block: level 0 reads the corners, level d reads
+// level d - 1's nodes from scratch, the last level writes the output. Inlined
+// into entry points compiled for x86-64-v3 (AVX2) and baseline x86-64 (SSE2);
+// every lane goes through the same IEEE operations in the same order in both,
+// so their results are bit-identical.
+INTERPOSE_INLINE bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights, PoseView output) {
   const std::size_t p = weights.dimensions;
   const std::size_t blocks = block_count(output.segment_count);
-  DimensionWeights dims[kMaxGridDimensions];
-  for (std::size_t d = 0; d < p; ++d) dims[d] = {weights.u[d], &weights.c0[d], &weights.c1[d]};
-  v8i bad{};
+  Level levels[kMaxGridDimensions];
+  for (std::size_t d = 0; d < p; ++d) {
+    levels[d].u = splat(weights.u[d]);
+    for (std::size_t i = 0; i < kTerms; ++i) {
+      levels[d].c0[i] = splat(weights.c0[d][i]);
+      levels[d].c1[i] = splat(weights.c1[d][i]);
+    }
+  }
+  Checks checks;
   alignas(32) float scratch[kMaxCorners / 2][kBlockFloats];
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t offset = blk * kBlockFloats;
-    std::size_t count = std::size_t{1} << p;
-    // Level 0 reads the corners (and checks them); the last level writes the output.
-    float* level0_out = p == 1 ? output.data + offset : scratch[0];
-    for (std::size_t k = 0; k < count / 2; ++k) {
-      float* dst = p == 1 ? level0_out : scratch[k];
-      interpolate_block<true>(corners[2 * k].data + offset, corners[2 * k + 1].data + offset, dims[0], dst, bad);
+    float* out = output.data + offset;
+    std::size_t count = std::size_t{1} << (p - 1);
+    for (std::size_t k = 0; k < count; ++k)
+      interpolate<true>(corners[2 * k].data + offset, corners[2 * k + 1].data + offset, p == 1 ? out : scratch[k],
+                        levels[0], checks);
+    for (std::size_t d = 1; d < p; ++d) {
+      count /= 2;
+      // In place: node k reads nodes 2k and 2k + 1 (>= k) before writing k.
+      for (std::size_t k = 0; k < count; ++k)
+        interpolate<false>(scratch[2 * k], scratch[2 * k + 1], d + 1 == p ? out : scratch[k], levels[d], checks);
     }
-    count /= 2;
-    for (std::size_t d = 1; d < p; ++d, count /= 2) {
-      const bool last = d + 1 == p;
-      for (std::size_t k = 0; k < count / 2; ++k) {
-        float* dst = last ? output.data + offset : scratch[k];
-        interpolate_block<false>(scratch[2 * k], scratch[2 * k + 1], dims[d], dst, bad);
-      }
-    }
-    normalize_block(output.data + offset, bad);
+    finish(out, checks);
   }
-  // Padding lanes are neutral in valid data and stay neutral; any flagged lane fails.
-  v8i any = bad;
-  int flagged = 0;
-  for (std::size_t l = 0; l < kLanes; ++l) flagged |= any[l];
-  return flagged == 0;
+  return passed(checks);
 }
 
 [[gnu::target("arch=x86-64-v3")]] bool run_pyramid_x86_64_v3(const PoseConstView* corners,
