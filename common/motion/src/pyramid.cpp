@@ -180,13 +180,31 @@ bool run_pyramid_baseline(const PoseConstView* corners, const PyramidWeights& we
 
 using RunPyramidFn = bool (*)(const PoseConstView*, const PyramidWeights&, PoseView);
 
+bool cpu_supports(PyramidPath path) {
+  __builtin_cpu_init();
+  switch (path) {
+    case PyramidPath::kX86_64_V3: return __builtin_cpu_supports("x86-64-v3");
+    case PyramidPath::kBaseline: return true;
+  }
+  return false;
+}
+
+RunPyramidFn path_function(PyramidPath path) {
+  return path == PyramidPath::kX86_64_V3 ? &run_pyramid_x86_64_v3 : &run_pyramid_baseline;
+}
+
 // Chosen once per process from the CPU's features.
 RunPyramidFn dispatched_run_pyramid() {
-  static const RunPyramidFn fn = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("x86-64-v3") ? &run_pyramid_x86_64_v3 : &run_pyramid_baseline;
-  }();
+  static const RunPyramidFn fn = path_function(cpu_supports(PyramidPath::kX86_64_V3) ? PyramidPath::kX86_64_V3
+                                                                                     : PyramidPath::kBaseline);
   return fn;
+}
+
+JobStatus run_on(const PyramidJob& job, RunPyramidFn fn) {
+  if (const JobStatus status = job.Validate(); !status) return status;
+  if (!fn(job.corners.data(), *job.weights, job.output))
+    return JobStatus::Fail("PyramidJob: a corner has a non-unit orientation or a non-finite position");
+  return JobStatus::Ok();
 }
 
 }  // namespace
@@ -224,22 +242,21 @@ JobStatus PyramidJob::Validate() const {
   return JobStatus::Ok();
 }
 
-JobStatus PyramidJob::Run() const {
-  if (const JobStatus status = Validate(); !status) return status;
-  if (!dispatched_run_pyramid()(corners.data(), *weights, output))
-    return JobStatus::Fail("PyramidJob: a corner has a non-unit orientation or a non-finite position");
-  return JobStatus::Ok();
-}
+JobStatus PyramidJob::Run() const { return run_on(*this, dispatched_run_pyramid()); }
 
 PyramidPath pyramid_dispatched_path() {
   return dispatched_run_pyramid() == &run_pyramid_x86_64_v3 ? PyramidPath::kX86_64_V3 : PyramidPath::kBaseline;
 }
 
+bool pyramid_path_supported(PyramidPath path) { return cpu_supports(path); }
+
+JobStatus run_pyramid_on_path_for_testing(const PyramidJob& job, PyramidPath path) {
+  if (!cpu_supports(path)) return JobStatus::Fail("PyramidJob: this CPU cannot run the requested code path");
+  return run_on(job, path_function(path));
+}
+
 JobStatus run_pyramid_baseline_for_testing(const PyramidJob& job) {
-  if (const JobStatus status = job.Validate(); !status) return status;
-  if (!run_pyramid_baseline(job.corners.data(), *job.weights, job.output))
-    return JobStatus::Fail("PyramidJob: a corner has a non-unit orientation or a non-finite position");
-  return JobStatus::Ok();
+  return run_on(job, path_function(PyramidPath::kBaseline));
 }
 
 }  // namespace interpose::motion

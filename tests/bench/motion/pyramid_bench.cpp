@@ -68,6 +68,8 @@ Window make_window(std::size_t segments, std::size_t p, bool unrelated) {
   return w;
 }
 
+const char* path_name(PyramidPath path);
+
 void run_pyramid_benchmark(benchmark::State& state, bool unrelated) {
   const auto segments = static_cast<std::size_t>(state.range(0));
   const auto p = static_cast<std::size_t>(state.range(1));
@@ -85,23 +87,38 @@ void run_pyramid_benchmark(benchmark::State& state, bool unrelated) {
   }
   state.counters["segments"] = static_cast<double>(segments);
   state.counters["poses_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(pyramid_dispatched_path() == PyramidPath::kX86_64_V3 ? "avx2" : "baseline");
+  state.SetLabel(path_name(pyramid_dispatched_path()));
 }
 
 void BM_Pyramid(benchmark::State& state) { run_pyramid_benchmark(state, false); }
 void BM_PyramidUnrelated(benchmark::State& state) { run_pyramid_benchmark(state, true); }
 
-// The portable fallback, for comparison (machines without AVX2).
-void BM_PyramidBaseline(benchmark::State& state) {
+const char* path_name(PyramidPath path) {
+  switch (path) {
+    case PyramidPath::kX86_64_V3: return "x86-64-v3";
+    case PyramidPath::kBaseline: break;
+  }
+  return "baseline";
+}
+
+// Each code path forced (path: 0 baseline SSE2, 1 x86-64-v3 AVX2), to compare
+// them and to give the figure of machines without AVX2.
+void BM_PyramidOnPath(benchmark::State& state) {
   const auto segments = static_cast<std::size_t>(state.range(0));
   const auto p = static_cast<std::size_t>(state.range(1));
+  const auto path = static_cast<PyramidPath>(state.range(2));
+  if (!pyramid_path_supported(path)) {
+    state.SkipWithError("this CPU cannot run the path");
+    return;
+  }
   Window w = make_window(segments, p, false);
   const PyramidJob job{w.views, &w.weights, w.output.view()};
   for (auto _ : state) {
-    const JobStatus status = run_pyramid_baseline_for_testing(job);
+    const JobStatus status = run_pyramid_on_path_for_testing(job, path);
     benchmark::DoNotOptimize(status);
     benchmark::ClobberMemory();
   }
+  state.SetLabel(path_name(path));
 }
 
 void pyramid_args(benchmark::internal::Benchmark* b) {
@@ -113,7 +130,7 @@ void pyramid_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Pyramid)->Apply(pyramid_args);
 BENCHMARK(BM_PyramidUnrelated)->Apply(pyramid_args);
-BENCHMARK(BM_PyramidBaseline)->ArgNames({"segments", "p"})->Args({6, 3})->Args({31, 3});
+BENCHMARK(BM_PyramidOnPath)->ArgNames({"segments", "p", "path"})->ArgsProduct({{6, 31}, {3}, {0, 1}});
 
 void BM_PyramidWeightsCompute(benchmark::State& state) {
   const auto p = static_cast<std::size_t>(state.range(0));

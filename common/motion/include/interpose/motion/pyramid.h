@@ -13,9 +13,11 @@
 // asserted by tests/common/motion/pyramid_test.cpp (< 0.01 degree at any
 // angle). Output orientations are normalized.
 //
-// Determinism: only IEEE add/mul/div/sqrt are used, with FP contraction off,
-// so every build and every dispatch path (AVX2 or baseline SSE2) gives
-// bit-identical output: clients on different machines synthesize the same pose.
+// Determinism: only IEEE add/mul/div/sqrt are used, with FP contraction off
+// (no FMA) and no approximate reciprocals, each lane through the same
+// operations in the same order, so every build and every dispatch path
+// (AVX2 or baseline SSE2) gives bit-identical output: clients on
+// different machines synthesize the same pose.
 
 #include <array>
 #include <cstdint>
@@ -60,14 +62,17 @@ struct PyramidJob {
 };
 
 // Test and benchmark hooks, not for production code. PyramidJob::Run picks,
-// once per process, the x86-64-v3 (AVX2) code path when the CPU has it and the
-// baseline x86-64 (SSE2) one otherwise. The hooks let tests check that both
-// paths give bit-identical poses on a machine that has AVX2.
+// once per process, the x86-64-v3 (AVX2) code path when the CPU has it and
+// the baseline x86-64 (SSE2) one otherwise. The hooks let tests check that
+// both paths give bit-identical poses, and benchmarks time each.
 enum class PyramidPath : std::uint8_t { kBaseline = 0, kX86_64_V3 = 1 };
 // The path PyramidJob::Run uses on this machine.
 PyramidPath pyramid_dispatched_path();
-// Exactly PyramidJob::Run (same checks, same result contract) but always on
-// the baseline path.
+bool pyramid_path_supported(PyramidPath path);
+// Exactly PyramidJob::Run (same checks, same result contract) but on the
+// given path; fails if this CPU cannot run it.
+JobStatus run_pyramid_on_path_for_testing(const PyramidJob& job, PyramidPath path);
+// Same, always on the baseline path.
 JobStatus run_pyramid_baseline_for_testing(const PyramidJob& job);
 
 }  // namespace interpose::motion
