@@ -1,0 +1,12 @@
+# interpose::client: connection, handshake, database download and cache,
+# room replica, clock sync and synthesis; interpose-client and interpose-bots
+# are thin mains over it.
+add_library(interpose_client
+  src/database_cache.cpp
+  src/synthesis.cpp
+  src/clock_sync.cpp
+  src/client.cpp
+)
+add_library(interpose::client ALIAS interpose_client)
+target_include_directories(interpose_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(interpose_client PUBLIC interpose::wire interpose::motion Boost::headers spdlog::spdlog Threads::Threads)

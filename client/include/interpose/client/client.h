@@ -1,0 +1,192 @@
+#pragma once
+// The thin client library: connect, handshake, fetch (or reuse from the
+// cache) the server's database, join a room, send parameter changes, receive
+// everyone's, keep a replica of the room, and synthesize any avatar's pose at
+// any server time. Reconnects with exponential back-off and resumes without
+// re-downloading (the database is cached by then; a partial download resumes
+// from its last verified chunk).
+//
+// Threading: a Client runs on one executor and is not thread-safe; call it
+// from the thread that runs that executor (typically between io.run_for()
+// calls, or from its own callbacks).
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "interpose/client/clock_sync.h"
+#include "interpose/client/database_cache.h"
+#include "interpose/client/synthesis.h"
+#include "interpose/motion/database.h"
+#include "interpose/wire/framing.h"
+#include "interpose/wire/protocol.h"
+
+namespace interpose::client {
+
+using Milliseconds = std::chrono::milliseconds;
+
+struct ClientOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 7450;
+  std::string room = "lobby";
+  std::string name;        // sent in Hello, for the server's logs
+  std::string auth_token;
+  std::filesystem::path cache_dir;  // empty: DatabaseCache::default_dir()
+  std::size_t max_frame_bytes = 4 * 1024 * 1024;  // largest accepted incoming frame
+  Milliseconds ping_interval{1000};          // clock-sync pings after the initial burst
+  std::uint32_t initial_pings = 5;           // quick pings right after the handshake
+  Milliseconds initial_ping_spacing{10};
+  std::uint32_t start_lead_ms = 50;          // own motions start this long after the estimated server now
+  bool reconnect = true;
+  Milliseconds reconnect_min{100};
+  Milliseconds reconnect_max{5000};
+  // Diagnostic/test hook: sees (and may alter) each received chunk before it
+  // is verified.
+  std::function<void(std::uint32_t index, std::string& data)> chunk_filter;
+};
+
+enum class ClientState { kIdle, kConnecting, kHandshaking, kDownloading, kJoining, kJoined, kBackoff, kStopped };
+const char* to_string(ClientState state);
+
+struct ClientStats {
+  std::uint64_t database_bytes_received = 0;  // chunk payload bytes
+  std::uint64_t chunks_received = 0;
+  std::uint64_t chunks_corrupted = 0;         // failed verification and were re-fetched
+  std::uint64_t resumed_from_chunk = 0;       // first chunk requested in the last download
+  std::uint64_t databases_from_cache = 0;
+  std::uint64_t updates_sent = 0;
+  std::uint64_t updates_received = 0;
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+  std::uint64_t errors_received = 0;
+  std::uint64_t warnings_received = 0;
+  std::uint64_t connects = 0;
+  std::uint64_t checksums_matched = 0;
+  std::uint64_t checksums_mismatched = 0;
+  std::uint64_t checksums_unverifiable = 0;  // no local synthesis possible for that update
+  std::chrono::steady_clock::time_point connect_started{}, database_ready{}, joined{};
+};
+
+struct AvatarReplica {
+  std::uint32_t avatar = 0;
+  bool has_update = false;
+  pb::ParameterUpdate update;  // current parameters (server-validated for others)
+};
+
+class Client {
+ public:
+  Client(boost::asio::any_io_executor executor, ClientOptions options);
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  void start();
+  // Closes the connection and stops reconnecting.
+  void stop();
+
+  ClientState state() const { return state_; }
+  bool joined() const { return state_ == ClientState::kJoined; }
+  std::uint32_t avatar() const { return avatar_; }
+  const motion::Database* database() const { return database_.get(); }
+  const std::string& database_id() const { return database_id_; }
+  const Synthesizer* synthesizer() const { return synthesizer_.get(); }
+  // Plug-in point for kinds whose runtime lives elsewhere (reach motion,
+  // walk, write, ...); applied now and after every database (re)load.
+  void set_synthesis_handler(pb::ParameterUpdate::KindCase kind, Synthesizer::Handler handler);
+
+  // Every avatar of the room, this client's own included.
+  const std::map<std::uint32_t, AvatarReplica>& room() const { return room_; }
+
+  // Sends a parameter change (requires joined()). start_ms 0 becomes the
+  // estimated server now + start_lead_ms, so this client and every other
+  // render the same phase. The update becomes this avatar's replica state.
+  bool send_update(pb::ParameterUpdate update, std::string* error);
+  // Sends the digest of this client's synthesis of `avatar` at time_ms.
+  bool send_checksum(std::uint32_t avatar, std::uint64_t time_ms, std::string* error);
+
+  // Estimated server clock now, ms (requires at least one clock sample).
+  double server_time_ms() const;
+  const ClockSync& clock() const { return clock_; }
+
+  // Pose of `avatar` at server time `time_ms` from its replicated parameters.
+  motion::JobStatus synthesize(std::uint32_t avatar, double time_ms, motion::PoseView out) const;
+
+  const ClientStats& stats() const { return stats_; }
+  const std::vector<pb::Error>& errors() const { return errors_; }
+  const std::vector<pb::Warning>& warnings() const { return warnings_; }
+  const std::string& last_disconnect_reason() const { return last_disconnect_reason_; }
+
+  // Called for every update received from another avatar.
+  std::function<void(const pb::ParameterUpdate&)> on_update;
+
+ private:
+  void connect();
+  void on_connected(boost::system::error_code ec);
+  void do_read();
+  void on_read(boost::system::error_code ec, std::size_t bytes);
+  void handle(pb::Envelope& envelope);
+  void handle_welcome(const pb::Welcome& welcome);
+  void handle_chunk(pb::DatabaseChunk& chunk);
+  void request_chunks(std::uint32_t first);
+  bool finish_database(std::string bytes, bool from_cache);
+  void join();
+  void handle_joined(const pb::Joined& joined);
+  void handle_checksum(const pb::PoseChecksum& checksum);
+  void send(const pb::Envelope& envelope);
+  void do_write();
+  void ping();
+  void schedule_ping(Milliseconds after);
+  void disconnect(const std::string& reason);
+  std::int64_t local_us() const;
+
+  boost::asio::any_io_executor executor_;
+  ClientOptions options_;
+  DatabaseCache cache_;
+  boost::asio::ip::tcp::resolver resolver_;
+  std::unique_ptr<boost::asio::ip::tcp::socket> socket_;
+  boost::asio::steady_timer ping_timer_;
+  boost::asio::steady_timer reconnect_timer_;
+  std::uint64_t generation_ = 0;  // bumps on every (re)connect; stale handlers compare it
+  ClientState state_ = ClientState::kIdle;
+  Milliseconds backoff_;
+
+  std::array<char, 64 * 1024> read_buffer_{};
+  std::unique_ptr<wire::FrameDecoder> decoder_;
+  std::string pending_write_, in_flight_write_;
+  bool writing_ = false;
+
+  pb::DatabaseManifest manifest_;
+  std::string download_;  // verified chunk prefix
+  std::uint32_t next_chunk_ = 0;
+  std::string database_id_;
+  std::shared_ptr<const motion::Database> database_;
+  std::unique_ptr<Synthesizer> synthesizer_;
+  std::vector<std::pair<pb::ParameterUpdate::KindCase, Synthesizer::Handler>> extra_handlers_;
+
+  std::uint32_t avatar_ = 0;
+  std::map<std::uint32_t, AvatarReplica> room_;
+  std::optional<pb::ParameterUpdate> own_update_;  // re-sent after a reconnect
+  ClockSync clock_;
+  std::uint32_t pings_sent_ = 0;
+  const std::chrono::steady_clock::time_point epoch_;
+  // Handlers hold a weak reference: after destruction they see it expired and
+  // touch nothing.
+  std::shared_ptr<char> alive_ = std::make_shared<char>();
+
+  ClientStats stats_;
+  std::vector<pb::Error> errors_;
+  std::vector<pb::Warning> warnings_;
+  std::string last_disconnect_reason_;
+};
+
+}  // namespace interpose::client

@@ -1,0 +1,2 @@
+interpose_add_test(interpose_client_synthesis_test SOURCES synthesis_test.cpp LIBS interpose::client interpose::server)
+interpose_add_test(interpose_client_test SOURCES client_test.cpp LIBS interpose::client interpose::server LABEL integration)

@@ -1,0 +1,261 @@
+// interpose::client against a real in-process server on loopback.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "client_test_support.h"
+#include "interpose/wire/digest.h"
+#include "interpose/wire/quantize.h"
+
+namespace interpose::testing {
+namespace {
+
+pb::ParameterUpdate reach(float x, float y, float z) {
+  pb::ParameterUpdate update;
+  std::string error;
+  *update.mutable_reach_pose() = *wire::make_reach_pose({x, y, z}, &error);
+  return update;
+}
+
+pb::ParameterUpdate wave(float amplitude_deg) {
+  pb::ParameterUpdate update;
+  std::string error;
+  const float values[1] = {amplitude_deg};
+  *update.mutable_generic() = *wire::make_generic(1, values, &error);  // grid 1: "wave"
+  return update;
+}
+
+bool bit_identical(const motion::Pose& a, const motion::Pose& b) {
+  return a.view().floats().size() == b.view().floats().size() &&
+         std::memcmp(a.view().floats().data(), b.view().floats().data(), a.view().floats().size_bytes()) == 0;
+}
+
+TEST(Client, ColdStartDownloadsTheDatabaseOnceIntoTheXdgCache) {
+  TestServer server;
+  TempDir dir;
+  ASSERT_EQ(setenv("XDG_CACHE_HOME", dir.path().c_str(), 1), 0);
+  boost::asio::io_context io;
+  auto options = client_options(server.port(), {});  // default dir from XDG_CACHE_HOME
+  client::Client c(io.get_executor(), options);
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); })) << client::to_string(c.state()) << " "
+                                                          << c.last_disconnect_reason();
+  EXPECT_EQ(c.stats().database_bytes_received, server.database().bytes().size());
+  EXPECT_EQ(server.server().stats().database_bytes_served, server.database().bytes().size());
+  EXPECT_EQ(c.database_id(), server.database().id());
+  ASSERT_NE(c.database(), nullptr);
+  EXPECT_EQ(c.database()->grids().size(), 2u);
+  const auto cached = dir.path() / "interpose" / (wire::to_hex(server.database().id()) + ".db");
+  EXPECT_TRUE(std::filesystem::exists(cached)) << cached;
+  EXPECT_NE(c.avatar(), 0u);
+  unsetenv("XDG_CACHE_HOME");
+}
+
+TEST(Client, WarmCacheReceivesNoDatabaseBytes) {
+  TestServer server;
+  TempDir dir;
+  boost::asio::io_context io;
+  {
+    client::Client first(io.get_executor(), client_options(server.port(), dir.path()));
+    first.start();
+    ASSERT_TRUE(run_until(io, [&] { return first.joined(); }));
+  }
+  const std::uint64_t served = server.server().stats().database_bytes_served;
+  client::Client second(io.get_executor(), client_options(server.port(), dir.path()));
+  second.start();
+  ASSERT_TRUE(run_until(io, [&] { return second.joined(); }));
+  EXPECT_EQ(second.stats().database_bytes_received, 0u);
+  EXPECT_EQ(second.stats().chunks_received, 0u);
+  EXPECT_EQ(second.stats().databases_from_cache, 1u);
+  EXPECT_EQ(server.server().stats().database_bytes_served, served);
+  EXPECT_EQ(second.database_id(), server.database().id());
+}
+
+TEST(Client, CorruptedChunkIsDetectedAndRefetched) {
+  TestServer server(test_config(), test_database(1024));
+  ASSERT_GE(server.database().chunk_count(), 3u);
+  TempDir dir;
+  boost::asio::io_context io;
+  auto options = client_options(server.port(), dir.path());
+  int damaged = 0;
+  options.chunk_filter = [&](std::uint32_t index, std::string& data) {
+    if (index == 1 && damaged++ == 0) data[10] ^= 0x40;
+  };
+  client::Client c(io.get_executor(), options);
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); })) << c.last_disconnect_reason();
+  EXPECT_EQ(c.stats().chunks_corrupted, 1u);
+  EXPECT_EQ(c.stats().chunks_received, server.database().chunk_count() + 1);
+  EXPECT_EQ(c.database_id(), server.database().id());
+}
+
+TEST(Client, InterruptedDownloadResumesFromTheLastVerifiedChunk) {
+  TestServer server(test_config(), test_database(1024));
+  const std::string& bytes = server.database().bytes();
+  ASSERT_GE(server.database().chunk_count(), 4u);
+  TempDir dir;
+  // Two good chunks, then a damaged third one, then half of a fourth.
+  std::string partial = bytes.substr(0, 3 * 1024 + 512);
+  partial[2 * 1024 + 7] ^= 0x01;
+  client::DatabaseCache cache(dir.path());
+  std::string error;
+  ASSERT_TRUE(cache.store_partial(server.database().id(), partial, &error)) << error;
+  boost::asio::io_context io;
+  client::Client c(io.get_executor(), client_options(server.port(), dir.path()));
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); })) << c.last_disconnect_reason();
+  EXPECT_EQ(c.stats().resumed_from_chunk, 2u);
+  EXPECT_EQ(c.stats().database_bytes_received, bytes.size() - 2 * 1024);
+  EXPECT_EQ(server.server().stats().database_bytes_served, bytes.size() - 2 * 1024);
+  EXPECT_TRUE(cache.load(server.database().id()));
+  EXPECT_TRUE(cache.load_partial(server.database().id()).empty());
+}
+
+TEST(Client, DamagedCacheEntryIsReplacedByADownload) {
+  TestServer server;
+  TempDir dir;
+  {
+    std::ofstream out(dir.path() / (wire::to_hex(server.database().id()) + ".db"), std::ios::binary);
+    out << "not the database";
+  }
+  boost::asio::io_context io;
+  client::Client c(io.get_executor(), client_options(server.port(), dir.path()));
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); })) << c.last_disconnect_reason();
+  EXPECT_EQ(c.stats().database_bytes_received, server.database().bytes().size());
+}
+
+class Room : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server_ = std::make_unique<TestServer>();
+    a_ = make("a");
+    b_ = make("b");
+  }
+  std::unique_ptr<client::Client> make(const std::string& name) {
+    auto c = std::make_unique<client::Client>(io_.get_executor(), client_options(server_->port(), dir_.path(), name));
+    c->start();
+    EXPECT_TRUE(run_until(io_, [&] { return c->joined() && c->clock().samples() >= 3; })) << c->last_disconnect_reason();
+    return c;
+  }
+  void send(client::Client& c, pb::ParameterUpdate update) {
+    std::string error;
+    ASSERT_TRUE(c.send_update(std::move(update), &error)) << error;
+  }
+  TempDir dir_;
+  boost::asio::io_context io_;
+  std::unique_ptr<TestServer> server_;
+  std::unique_ptr<client::Client> a_, b_;
+};
+
+TEST_F(Room, UpdatesReachTheOtherReplica) {
+  send(*a_, reach(-0.3f, 1.2f, 0.4f));
+  ASSERT_TRUE(run_until(io_, [&] {
+    auto it = b_->room().find(a_->avatar());
+    return it != b_->room().end() && it->second.has_update;
+  }));
+  const pb::ParameterUpdate& seen = b_->room().at(a_->avatar()).update;
+  EXPECT_EQ(seen.avatar(), a_->avatar());
+  EXPECT_EQ(seen.reach_pose().x_mm(), -300);
+  EXPECT_EQ(seen.start_ms(), a_->room().at(a_->avatar()).update.start_ms());
+  EXPECT_EQ(b_->stats().updates_received, 1u);
+}
+
+TEST_F(Room, RemoteSynthesisIsBitIdenticalToTheSendersOwn) {
+  for (int round = 0; round < 2; ++round) {
+    const std::uint64_t before = b_->stats().updates_received;
+    send(*a_, round == 0 ? reach(-0.21f, 1.13f, 0.37f) : wave(27.5f));
+    ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received > before; }));
+    const std::size_t segments = a_->database()->skeleton().segment_count();
+    for (double t : {0.0, 123.0, 777.7, 5000.25}) {
+      const double time_ms = static_cast<double>(a_->room().at(a_->avatar()).update.start_ms()) + t;
+      motion::Pose local(segments), remote(segments);
+      ASSERT_TRUE(a_->synthesize(a_->avatar(), time_ms, local.view())) << "round " << round;
+      ASSERT_TRUE(b_->synthesize(a_->avatar(), time_ms, remote.view()));
+      EXPECT_TRUE(bit_identical(local, remote)) << "round " << round << " t " << t;
+      EXPECT_EQ(motion::validate_pose(local.view()), nullptr);
+    }
+  }
+}
+
+TEST_F(Room, LateJoinerSynthesizesTheCurrentState) {
+  send(*a_, wave(40.0f));
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));
+  auto late = make("late");
+  ASSERT_TRUE(late->room().count(a_->avatar()));
+  ASSERT_TRUE(late->room().at(a_->avatar()).has_update);
+  const std::size_t segments = late->database()->skeleton().segment_count();
+  motion::Pose mine(segments), theirs(segments);
+  const double t = a_->server_time_ms();
+  ASSERT_TRUE(late->synthesize(a_->avatar(), t, theirs.view()));
+  ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
+  EXPECT_TRUE(bit_identical(mine, theirs));
+  EXPECT_TRUE(late->room().count(b_->avatar()));
+}
+
+TEST_F(Room, ClockOffsetsConverge) {
+  ASSERT_TRUE(run_until(io_, [&] { return a_->clock().samples() >= 5 && b_->clock().samples() >= 5; }));
+  // Read the estimates and the true server clock at (nearly) the same instant.
+  const double server_ms = static_cast<double>(server_->server().now_ms());
+  const double a_ms = a_->server_time_ms(), b_ms = b_->server_time_ms();
+  constexpr double kFrameMs = 1000.0 / 60.0;
+  EXPECT_NEAR(a_ms, server_ms, kFrameMs);
+  EXPECT_NEAR(b_ms, server_ms, kFrameMs);
+  EXPECT_NEAR(a_ms, b_ms, kFrameMs);
+  EXPECT_GE(a_->clock().round_trip_us(), 0.0);
+}
+
+TEST_F(Room, PoseChecksumsAgree) {
+  send(*a_, wave(20.0f));
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));
+  std::string error;
+  const auto t = static_cast<std::uint64_t>(a_->server_time_ms());
+  ASSERT_TRUE(b_->send_checksum(a_->avatar(), t, &error)) << error;
+  ASSERT_TRUE(run_until(io_, [&] { return a_->stats().checksums_matched == 1; }));
+  EXPECT_EQ(a_->stats().checksums_mismatched, 0u);
+}
+
+TEST_F(Room, SendingBeforeJoiningAndEmptyUpdatesAreRefused) {
+  client::Client idle(io_.get_executor(), client_options(server_->port(), dir_.path()));
+  std::string error;
+  EXPECT_FALSE(idle.send_update(reach(-0.3f, 1.0f, 0.3f), &error));
+  EXPECT_NE(error.find("idle"), std::string::npos) << error;
+  EXPECT_FALSE(a_->send_update(pb::ParameterUpdate{}, &error));
+  EXPECT_NE(error.find("no parameter kind"), std::string::npos);
+}
+
+TEST(ClientReconnect, ResumesWithoutDownloadingAgain) {
+  TempDir dir;
+  auto server = std::make_unique<TestServer>();
+  const std::uint16_t port = server->port();
+  boost::asio::io_context io;
+  auto options = client_options(port, dir.path(), "reconnecting");
+  options.reconnect = true;
+  options.reconnect_min = std::chrono::milliseconds(20);
+  client::Client c(io.get_executor(), options);
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); }));
+  std::string error;
+  ASSERT_TRUE(c.send_update(reach(-0.3f, 1.1f, 0.2f), &error)) << error;
+  const std::uint64_t downloaded = c.stats().database_bytes_received;
+  server.reset();  // the server goes away ...
+  ASSERT_TRUE(run_until(io, [&] { return !c.joined(); }));
+  auto config = test_config();
+  config.port = port;
+  server = std::make_unique<TestServer>(config);  // ... and comes back on the same port
+  ASSERT_TRUE(run_until(io, [&] { return c.joined(); })) << c.last_disconnect_reason();
+  EXPECT_EQ(c.stats().database_bytes_received, downloaded);
+  EXPECT_GE(c.stats().connects, 2u);
+  // The avatar's state was re-sent: a newcomer sees it in its snapshot.
+  RawClient observer(port);
+  observer.handshake(server->database().id());
+  ASSERT_TRUE(run_until(io, [&] { return server->server().stats().updates_relayed >= 1; }));
+  const pb::Joined joined = observer.join();
+  ASSERT_EQ(joined.snapshot_size(), 1);
+  EXPECT_EQ(joined.snapshot(0).reach_pose().y_mm(), 1100);
+}
+
+}  // namespace
+}  // namespace interpose::testing
