@@ -350,10 +350,12 @@ TEST(Pyramid, IsContinuousAcrossCellBoundaries) {
 
 TEST(Pyramid, DispatchedAndBaselinePathsAreBitIdentical) {
   std::mt19937 rng(36);
+  const bool has_v3 = pyramid_path_supported(PyramidPath::kX86_64_V3);
   std::printf("dispatched path: %s\n",
               pyramid_dispatched_path() == PyramidPath::kX86_64_V3 ? "x86-64-v3 (AVX2)" : "baseline x86-64");
-  if (pyramid_dispatched_path() != PyramidPath::kX86_64_V3)
-    std::printf("note: this CPU has no x86-64-v3, both runs take the baseline path\n");
+  EXPECT_EQ(pyramid_dispatched_path() == PyramidPath::kX86_64_V3, has_v3) << "Run uses AVX2 exactly when the CPU has it";
+  EXPECT_TRUE(pyramid_path_supported(PyramidPath::kBaseline));
+  if (!has_v3) std::printf("note: this CPU has no x86-64-v3; only the baseline path is compared with Run\n");
   for (std::size_t p = 1; p <= kMaxGridDimensions; ++p) {
     for (const std::size_t segments : {1u, 6u, 8u, 31u, 64u}) {
       for (int trial = 0; trial < 10; ++trial) {
@@ -363,13 +365,19 @@ TEST(Pyramid, DispatchedAndBaselinePathsAreBitIdentical) {
         const auto u = random_coefficients(rng, p);
         PyramidWeights weights;
         ASSERT_TRUE(PyramidWeights::Compute(u, &weights));
-        Pose dispatched(segments), baseline(segments);
+        Pose dispatched(segments), baseline(segments), avx2(segments);
         ASSERT_TRUE((PyramidJob{corner_views, &weights, dispatched.view()}.Run()));
         ASSERT_TRUE(run_pyramid_baseline_for_testing(PyramidJob{corner_views, &weights, baseline.view()}));
         const auto a = dispatched.view().floats();
         const auto b = baseline.view().floats();
         ASSERT_EQ(a.size(), b.size());
         ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size_bytes()), 0) << "p " << p << " segments " << segments;
+        if (has_v3) {
+          ASSERT_TRUE(run_pyramid_on_path_for_testing(PyramidJob{corner_views, &weights, avx2.view()},
+                                                      PyramidPath::kX86_64_V3));
+          const auto c = avx2.view().floats();
+          ASSERT_EQ(std::memcmp(c.data(), b.data(), c.size_bytes()), 0) << "p " << p << " segments " << segments;
+        }
       }
     }
   }

@@ -9,9 +9,13 @@
 // Accurate Algorithm for Computing SLERP", 2011): sin(t th)/sin(th) as a
 // polynomial in (cos th - 1) whose coefficients depend only on t, so they are
 // computed once per Run per dimension and shared by every segment and every
-// time sample. Measured error against the exact scalar slerp (math.h) is
-// asserted by tests/common/motion/pyramid_test.cpp (< 0.01 degree at any
-// angle). Output orientations are normalized.
+// time sample. Error against exact slerp, measured and asserted by
+// tests/common/motion/pyramid_test.cpp: one pairwise slerp is within 0.0019
+// degree at any angle (worst near 165 degrees of relative rotation); a whole
+// pyramid against the scalar reference pyramid (math.h slerp at every level)
+// within 0.01 degree for p = 1..6 (measured up to ~0.008 degree with unrelated
+// or near-180-degree corners at p = 5..6, ~2e-5 degree with corners within 60
+// degrees of each other). Output orientations are normalized.
 //
 // Determinism: only IEEE add/mul/div/sqrt are used, with FP contraction off
 // (no FMA) and no approximate reciprocals, each lane through the same
