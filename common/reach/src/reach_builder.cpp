@@ -633,4 +633,11 @@ ReachBuild build_default_reach_grid() {
   return std::move(*build);
 }
 
+motion::MotionGrid build_default_example_grid() {
+  std::string error;
+  auto grid = build_example_grid(capture_reach_session(), "reach_examples", &error);
+  if (!grid) throw std::logic_error("default reach example grid failed to build: " + error);
+  return std::move(*grid);
+}
+
 }  // namespace interpose::reach

@@ -186,6 +186,22 @@ TEST(ReachBuilder, UnstructuredCloudGivesTheSameAccuracyClass) {
   EXPECT_LE(test::quantile(chest_difference, 0.95), 0.02f);
 }
 
+TEST(ReachBuilder, UnstructuredCloudWithoutAxesUsesTheBoundedPartOfItsBox) {
+  ReachExamples cloud = test::default_session();
+  cloud.planes.clear();
+  std::string error;
+  const auto build = build_reach_grid_from_cloud(cloud, {}, &error);
+  ASSERT_TRUE(build.has_value()) << error;
+  const motion::RegularGrid& g = build->grid.grid;
+  for (int d = 0; d < 3; ++d) EXPECT_GE(g.axis(d).nodes, 4u) << "dimension " << d;
+  EXPECT_LE(build->report.accuracy.cell_centre_p95_m, 0.010f);
+  // A cloud too small to bound a single cell is rejected.
+  ReachExamples tiny = cloud;
+  tiny.examples.resize(3);
+  EXPECT_FALSE(build_reach_grid_from_cloud(tiny, {}, &error).has_value());
+  EXPECT_FALSE(error.empty());
+}
+
 TEST(ReachBuilder, ExampleGridHoldsEveryExampleAsCaptured) {
   std::string error;
   const auto examples = build_example_grid(test::default_session(), "reach_examples", &error);
@@ -193,6 +209,9 @@ TEST(ReachBuilder, ExampleGridHoldsEveryExampleAsCaptured) {
   EXPECT_EQ(examples->grid.node_count(), test::default_session().examples.size());
   const auto db = motion::Database::Create(motion::tracker_figure(), {test::default_build().grid, *examples}, &error);
   ASSERT_TRUE(db.has_value()) << error;
+  const motion::MotionGrid default_examples = build_default_example_grid();
+  EXPECT_EQ(default_examples.name, "reach_examples");
+  EXPECT_EQ(default_examples.poses, examples->poses);
   const auto f = test::default_session().examples[123].pose.view().floats();
   const motion::PoseConstView stored = db->node_pose(1, 123, 0);
   EXPECT_TRUE(std::equal(f.begin(), f.end(), stored.data));

@@ -24,7 +24,9 @@
 // column of lines (y) and every set of planes (z) brackets, filled with nodes
 // at the requested spacing and centred; or explicit axes.
 //
-// Unstructured path (build_reach_grid_from_cloud, `planes` ignored; the
+// Unstructured path (build_reach_grid_from_cloud, `planes` ignored; without
+// explicit axes the box is the sites' bounding box shrunk by one spacing on
+// each side, and every node of it must be bounded; the
 // reach grid is p = 3; the method works for any p <= 3 with a simplex of p + 1
 // examples): for each node g, an iterative search for bounding examples: among
 // the K site-nearest examples (K = 8, then 16, then 32, then all, until found)
@@ -102,7 +104,13 @@ std::optional<motion::MotionGrid> build_example_grid(const ReachExamples& exampl
                                                      std::string* error);
 
 // The default reach grid: the synthetic actor's session with default
-// ActorOptions, structured path, default ReachGridOptions. Deterministic.
+// ActorOptions, structured path, default ReachGridOptions ("reach").
+// Deterministic; throws std::logic_error only if the built-in data were broken
+// (covered by tests).
 ReachBuild build_default_reach_grid();
+
+// The default session's examples as runtime data ("reach_examples") for the
+// nearest-example mode; same determinism and failure rule.
+motion::MotionGrid build_default_example_grid();
 
 }  // namespace interpose::reach
