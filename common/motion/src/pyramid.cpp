@@ -52,8 +52,9 @@ INTERPOSE_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
 // Estrin's scheme for the kTerms = 8 series: the same 7 multiplies and 7 adds
 // as Horner, but a dependency chain of 3 steps instead of 7.
 static_assert(kTerms == 8, "estrin() is written out for 8 terms");
-INTERPOSE_INLINE v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
-  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y, p67 = c[6] + c[7] * y;
+INTERPOSE_INLINE v8f estrin(const float* c, v8f y, v8f y2, v8f y4) {
+  const v8f p01 = splat(c[0]) + splat(c[1]) * y, p23 = splat(c[2]) + splat(c[3]) * y;
+  const v8f p45 = splat(c[4]) + splat(c[5]) * y, p67 = splat(c[6]) + splat(c[7]) * y;
   return (p01 + p23 * y2) + (p45 + p67 * y2) * y4;
 }
 
@@ -72,12 +73,13 @@ INTERPOSE_INLINE void check_unit(v8f x, v8f y, v8f z, v8f w, Checks& checks) {
   checks.quat_deviation = max_int(checks.quat_deviation, bits(deviation) & 0x7fffffff);
 }
 
-// One pyramid level's weights, broadcast once per Run so the hot loop reads
-// whole vectors (a per-use broadcast from a scalar costs shuffles).
+// One pyramid level's weights. The coefficients stay scalars in
+// PyramidWeights: each use is one broadcast load (vbroadcastss from memory),
+// which costs no more than a vector load and needs no per-Run setup.
 struct Level {
   v8f u;
-  v8f c0[kTerms];  // polynomial coefficients of the lower operand's weight
-  v8f c1[kTerms];  // and of the upper operand's
+  const float* c0;  // kTerms polynomial coefficients of the lower operand's weight
+  const float* c1;  // and of the upper operand's
 };
 
 // One pairwise interpolation of a block: lerp positions; series slerp of the
@@ -144,10 +146,8 @@ INTERPOSE_INLINE bool run_pyramid_impl(const PoseConstView* corners, const Pyram
   Level levels[kMaxGridDimensions];
   for (std::size_t d = 0; d < p; ++d) {
     levels[d].u = splat(weights.u[d]);
-    for (std::size_t i = 0; i < kTerms; ++i) {
-      levels[d].c0[i] = splat(weights.c0[d][i]);
-      levels[d].c1[i] = splat(weights.c1[d][i]);
-    }
+    levels[d].c0 = weights.c0[d].data();
+    levels[d].c1 = weights.c1[d].data();
   }
   Checks checks;
   alignas(32) float scratch[kMaxCorners / 2][kBlockFloats];
