@@ -52,9 +52,8 @@ INTERPOSE_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
 // Estrin's scheme for the kTerms = 8 series: the same 7 multiplies and 7 adds
 // as Horner, but a dependency chain of 3 steps instead of 7.
 static_assert(kTerms == 8, "estrin() is written out for 8 terms");
-INTERPOSE_INLINE v8f estrin(const float* c, v8f y, v8f y2, v8f y4) {
-  const v8f p01 = splat(c[0]) + splat(c[1]) * y, p23 = splat(c[2]) + splat(c[3]) * y;
-  const v8f p45 = splat(c[4]) + splat(c[5]) * y, p67 = splat(c[6]) + splat(c[7]) * y;
+INTERPOSE_INLINE v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
+  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y, p67 = c[6] + c[7] * y;
   return (p01 + p23 * y2) + (p45 + p67 * y2) * y4;
 }
 
@@ -73,13 +72,13 @@ INTERPOSE_INLINE void check_unit(v8f x, v8f y, v8f z, v8f w, Checks& checks) {
   checks.quat_deviation = max_int(checks.quat_deviation, bits(deviation) & 0x7fffffff);
 }
 
-// One pyramid level's weights. The coefficients stay scalars in
-// PyramidWeights: each use is one broadcast load (vbroadcastss from memory),
-// which costs no more than a vector load and needs no per-Run setup.
+// One pyramid level's weights, broadcast once per Run into a local array that
+// no store of the pyramid can alias, so the compiler may keep them in
+// registers across a level (the x86-64-v4 path has 32 of them).
 struct Level {
   v8f u;
-  const float* c0;  // kTerms polynomial coefficients of the lower operand's weight
-  const float* c1;  // and of the upper operand's
+  v8f c0[kTerms];  // polynomial coefficients of the lower operand's weight
+  v8f c1[kTerms];  // and of the upper operand's
 };
 
 // One pairwise interpolation of a block: lerp positions; series slerp of the
@@ -137,17 +136,20 @@ INTERPOSE_INLINE bool passed(const Checks& checks) {
 
 // The whole pose, block by block: level 0 reads the corners, level d reads
 // level d - 1's nodes from scratch, the last level writes the output. Inlined
-// into entry points compiled for x86-64-v3 (AVX2) and baseline x86-64 (SSE2);
-// every lane goes through the same IEEE operations in the same order in both,
-// so their results are bit-identical.
+// into entry points compiled for x86-64-v4 (AVX-512VL, 256-bit vectors, 32
+// registers), x86-64-v3 (AVX2) and baseline x86-64 (SSE2); every lane goes
+// through the same IEEE operations in the same order on each, so their results
+// are bit-identical.
 INTERPOSE_INLINE bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights, PoseView output) {
   const std::size_t p = weights.dimensions;
   const std::size_t blocks = block_count(output.segment_count);
   Level levels[kMaxGridDimensions];
   for (std::size_t d = 0; d < p; ++d) {
     levels[d].u = splat(weights.u[d]);
-    levels[d].c0 = weights.c0[d].data();
-    levels[d].c1 = weights.c1[d].data();
+    for (std::size_t i = 0; i < kTerms; ++i) {
+      levels[d].c0[i] = splat(weights.c0[d][i]);
+      levels[d].c1[i] = splat(weights.c1[d][i]);
+    }
   }
   Checks checks;
   alignas(32) float scratch[kMaxCorners / 2][kBlockFloats];
@@ -169,6 +171,11 @@ INTERPOSE_INLINE bool run_pyramid_impl(const PoseConstView* corners, const Pyram
   return passed(checks);
 }
 
+[[gnu::target("arch=x86-64-v4")]] bool run_pyramid_x86_64_v4(const PoseConstView* corners,
+                                                             const PyramidWeights& weights, PoseView output) {
+  return run_pyramid_impl(corners, weights, output);
+}
+
 [[gnu::target("arch=x86-64-v3")]] bool run_pyramid_x86_64_v3(const PoseConstView* corners,
                                                              const PyramidWeights& weights, PoseView output) {
   return run_pyramid_impl(corners, weights, output);
@@ -183,6 +190,7 @@ using RunPyramidFn = bool (*)(const PoseConstView*, const PyramidWeights&, PoseV
 bool cpu_supports(PyramidPath path) {
   __builtin_cpu_init();
   switch (path) {
+    case PyramidPath::kX86_64_V4: return __builtin_cpu_supports("x86-64-v4");
     case PyramidPath::kX86_64_V3: return __builtin_cpu_supports("x86-64-v3");
     case PyramidPath::kBaseline: return true;
   }
@@ -190,14 +198,20 @@ bool cpu_supports(PyramidPath path) {
 }
 
 RunPyramidFn path_function(PyramidPath path) {
-  return path == PyramidPath::kX86_64_V3 ? &run_pyramid_x86_64_v3 : &run_pyramid_baseline;
+  switch (path) {
+    case PyramidPath::kX86_64_V4: return &run_pyramid_x86_64_v4;
+    case PyramidPath::kX86_64_V3: return &run_pyramid_x86_64_v3;
+    case PyramidPath::kBaseline: break;
+  }
+  return &run_pyramid_baseline;
 }
 
-// Chosen once per process from the CPU's features.
-RunPyramidFn dispatched_run_pyramid() {
-  static const RunPyramidFn fn = path_function(cpu_supports(PyramidPath::kX86_64_V3) ? PyramidPath::kX86_64_V3
-                                                                                     : PyramidPath::kBaseline);
-  return fn;
+// Chosen once per process from the CPU's features: the widest path it runs.
+PyramidPath best_path() {
+  static const PyramidPath path = cpu_supports(PyramidPath::kX86_64_V4)   ? PyramidPath::kX86_64_V4
+                                  : cpu_supports(PyramidPath::kX86_64_V3) ? PyramidPath::kX86_64_V3
+                                                                          : PyramidPath::kBaseline;
+  return path;
 }
 
 JobStatus run_on(const PyramidJob& job, RunPyramidFn fn) {
@@ -242,11 +256,9 @@ JobStatus PyramidJob::Validate() const {
   return JobStatus::Ok();
 }
 
-JobStatus PyramidJob::Run() const { return run_on(*this, dispatched_run_pyramid()); }
+JobStatus PyramidJob::Run() const { return run_on(*this, path_function(best_path())); }
 
-PyramidPath pyramid_dispatched_path() {
-  return dispatched_run_pyramid() == &run_pyramid_x86_64_v3 ? PyramidPath::kX86_64_V3 : PyramidPath::kBaseline;
-}
+PyramidPath pyramid_dispatched_path() { return best_path(); }
 
 bool pyramid_path_supported(PyramidPath path) { return cpu_supports(path); }
 

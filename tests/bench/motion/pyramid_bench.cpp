@@ -95,6 +95,7 @@ void BM_PyramidUnrelated(benchmark::State& state) { run_pyramid_benchmark(state,
 
 const char* path_name(PyramidPath path) {
   switch (path) {
+    case PyramidPath::kX86_64_V4: return "x86-64-v4";
     case PyramidPath::kX86_64_V3: return "x86-64-v3";
     case PyramidPath::kBaseline: break;
   }
@@ -130,7 +131,7 @@ void pyramid_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Pyramid)->Apply(pyramid_args);
 BENCHMARK(BM_PyramidUnrelated)->Apply(pyramid_args);
-BENCHMARK(BM_PyramidOnPath)->ArgNames({"segments", "p", "path"})->ArgsProduct({{6, 31}, {3}, {0, 1}});
+BENCHMARK(BM_PyramidOnPath)->ArgNames({"segments", "p", "path"})->ArgsProduct({{6, 31}, {3}, {0, 1, 2}});
 
 void BM_PyramidWeightsCompute(benchmark::State& state) {
   const auto p = static_cast<std::size_t>(state.range(0));

@@ -348,14 +348,30 @@ TEST(Pyramid, IsContinuousAcrossCellBoundaries) {
   }
 }
 
-TEST(Pyramid, DispatchedAndBaselinePathsAreBitIdentical) {
+const char* path_name(PyramidPath path) {
+  switch (path) {
+    case PyramidPath::kX86_64_V4: return "x86-64-v4 (AVX-512VL, 256-bit)";
+    case PyramidPath::kX86_64_V3: return "x86-64-v3 (AVX2)";
+    case PyramidPath::kBaseline: break;
+  }
+  return "baseline x86-64 (SSE2)";
+}
+
+TEST(Pyramid, EveryCodePathIsBitIdentical) {
   std::mt19937 rng(36);
-  const bool has_v3 = pyramid_path_supported(PyramidPath::kX86_64_V3);
-  std::printf("dispatched path: %s\n",
-              pyramid_dispatched_path() == PyramidPath::kX86_64_V3 ? "x86-64-v3 (AVX2)" : "baseline x86-64");
-  EXPECT_EQ(pyramid_dispatched_path() == PyramidPath::kX86_64_V3, has_v3) << "Run uses AVX2 exactly when the CPU has it";
-  EXPECT_TRUE(pyramid_path_supported(PyramidPath::kBaseline));
-  if (!has_v3) std::printf("note: this CPU has no x86-64-v3; only the baseline path is compared with Run\n");
+  const PyramidPath all[] = {PyramidPath::kBaseline, PyramidPath::kX86_64_V3, PyramidPath::kX86_64_V4};
+  std::vector<PyramidPath> paths;
+  for (const PyramidPath path : all) {
+    if (pyramid_path_supported(path)) {
+      paths.push_back(path);
+    } else {
+      std::printf("note: this CPU cannot run %s; not compared\n", path_name(path));
+      EXPECT_FALSE(run_pyramid_on_path_for_testing(PyramidJob{}, path)) << "an unsupported path is refused";
+    }
+  }
+  ASSERT_EQ(paths.front(), PyramidPath::kBaseline) << "the baseline path runs everywhere";
+  std::printf("dispatched path: %s\n", path_name(pyramid_dispatched_path()));
+  EXPECT_EQ(pyramid_dispatched_path(), paths.back()) << "Run uses the widest path the CPU supports";
   for (std::size_t p = 1; p <= kMaxGridDimensions; ++p) {
     for (const std::size_t segments : {1u, 6u, 8u, 31u, 64u}) {
       for (int trial = 0; trial < 10; ++trial) {
@@ -365,18 +381,19 @@ TEST(Pyramid, DispatchedAndBaselinePathsAreBitIdentical) {
         const auto u = random_coefficients(rng, p);
         PyramidWeights weights;
         ASSERT_TRUE(PyramidWeights::Compute(u, &weights));
-        Pose dispatched(segments), baseline(segments), avx2(segments);
+        Pose dispatched(segments), baseline(segments);
         ASSERT_TRUE((PyramidJob{corner_views, &weights, dispatched.view()}.Run()));
         ASSERT_TRUE(run_pyramid_baseline_for_testing(PyramidJob{corner_views, &weights, baseline.view()}));
-        const auto a = dispatched.view().floats();
         const auto b = baseline.view().floats();
+        const auto a = dispatched.view().floats();
         ASSERT_EQ(a.size(), b.size());
         ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size_bytes()), 0) << "p " << p << " segments " << segments;
-        if (has_v3) {
-          ASSERT_TRUE(run_pyramid_on_path_for_testing(PyramidJob{corner_views, &weights, avx2.view()},
-                                                      PyramidPath::kX86_64_V3));
-          const auto c = avx2.view().floats();
-          ASSERT_EQ(std::memcmp(c.data(), b.data(), c.size_bytes()), 0) << "p " << p << " segments " << segments;
+        for (const PyramidPath path : paths) {
+          Pose on_path(segments);
+          ASSERT_TRUE(run_pyramid_on_path_for_testing(PyramidJob{corner_views, &weights, on_path.view()}, path));
+          const auto c = on_path.view().floats();
+          ASSERT_EQ(std::memcmp(c.data(), b.data(), c.size_bytes()), 0)
+              << path_name(path) << " p " << p << " segments " << segments;
         }
       }
     }
