@@ -3,6 +3,8 @@
 // in the file's units, so an import can be checked against another tool.
 // `interpose bvh info FILE`: what the importer made of a file (joints, frames,
 // units, translation rule, root jumps).
+// `interpose bvh convert IN OUT`: import and re-export (metres by default,
+// ZXY or ZYX Euler angles), e.g. to check a file or normalize it for Blender.
 #include <boost/program_options.hpp>
 #include <charconv>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "command.h"
 #include "interpose/bvh/convert.h"
 #include "interpose/bvh/discontinuity.h"
+#include "interpose/bvh/export.h"
 #include "interpose/bvh/raw.h"
 
 namespace po = boost::program_options;
@@ -211,10 +214,50 @@ int run_info(const std::vector<std::string>& args) {
   return 0;
 }
 
+int run_convert(const std::vector<std::string>& args) {
+  po::options_description options("interpose bvh convert IN OUT");
+  options.add_options()("help,h", "this help")("in", po::value<std::string>(), "BVH file to read")(
+      "out", po::value<std::string>(), "BVH file to write")("order", po::value<std::string>()->default_value("zxy"),
+                                                             "Euler order of the output: zxy | zyx")(
+      "units-per-metre", po::value<float>()->default_value(1.0f), "output units per metre (1 = m, 100 = cm)");
+  add_import_options(options);
+  po::positional_options_description positional;
+  positional.add("in", 1).add("out", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << options << "\n";
+    return 0;
+  }
+  if (!vm.count("in") || !vm.count("out")) throw std::runtime_error("need IN and OUT (see --help)");
+  const Loaded loaded = load(vm["in"].as<std::string>(), vm);
+  interpose::bvh::ExportOptions export_options;
+  const std::string order = vm["order"].as<std::string>();
+  if (order == "zxy")
+    export_options.order = interpose::bvh::EulerOrder::kZXY;
+  else if (order == "zyx")
+    export_options.order = interpose::bvh::EulerOrder::kZYX;
+  else
+    throw std::runtime_error("--order: expected zxy or zyx, got '" + order + "'");
+  export_options.units_per_metre = vm["units-per-metre"].as<float>();
+  std::string error;
+  if (!interpose::bvh::save_bvh(vm["out"].as<std::string>(), loaded.clip.skeleton, loaded.clip.poses,
+                                loaded.clip.frame_time, export_options, &error))
+    throw std::runtime_error(error);
+  std::cout << "wrote " << vm["out"].as<std::string>() << ": " << loaded.clip.poses.size() << " frames, "
+            << loaded.clip.skeleton.segment_count() << " joints (read as "
+            << interpose::bvh::length_unit_name(loaded.clip.unit) << ", "
+            << interpose::bvh::translation_rule_name(loaded.clip.translation) << ")\n";
+  return 0;
+}
+
 const interpose::cli::Registration reg_positions{"bvh positions",
                                                  "world position of every joint of a BVH file at given frames",
                                                  &run_positions};
 const interpose::cli::Registration reg_info{"bvh info", "summary of a BVH import (units, rule, root jumps)",
                                             &run_info};
+const interpose::cli::Registration reg_convert{"bvh convert", "re-export a BVH file (metres, ZXY/ZYX) after import",
+                                               &run_convert};
 
 }  // namespace

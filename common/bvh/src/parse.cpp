@@ -2,7 +2,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <unordered_set>
 
 #include "interpose/bvh/raw.h"
@@ -413,13 +412,19 @@ std::optional<RawClip> load(const std::filesystem::path& path, ParseError* error
     if (error) *error = ParseError{path.string(), 0, "cannot open the file"};
     return std::nullopt;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size < 0) {
+    if (error) *error = ParseError{path.string(), 0, "cannot determine the file size"};
+    return std::nullopt;
+  }
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (in.gcount() != size) {
     if (error) *error = ParseError{path.string(), 0, "read error"};
     return std::nullopt;
   }
-  const std::string text = std::move(buffer).str();
   return parse(text, name, error, limits);
 }
 

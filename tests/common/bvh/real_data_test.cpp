@@ -189,6 +189,15 @@ TEST(BvhRealData, HandCheckedBandaiIsNotDoubled) {
   EXPECT_GT(clip.figure_extent_units * clip.units_to_metres, 1.3f);
   EXPECT_LT(clip.figure_extent_units * clip.units_to_metres, 1.9f);
 
+  // The rest pose (OFFSETs) is a T-pose: its span, about the body height.
+  ParseError parse_error;
+  const auto raw = load(dir / "bandai2_walk_normal_001.bvh", &parse_error);
+  ASSERT_TRUE(raw) << parse_error.to_string();
+  float lo = INFINITY, hi = -INFINITY;
+  for (const Vec3& p : rest_positions(*raw)) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+  EXPECT_GT((hi - lo) * clip.units_to_metres, 1.6f);
+  EXPECT_LT((hi - lo) * clip.units_to_metres, 1.9f);
+
   // The additive reading doubles the thigh, as the MANIFEST warns.
   ConvertOptions additive;
   additive.translation = TranslationRule::kOffsetPlusChannels;
