@@ -1,6 +1,5 @@
 #include "interpose/synthesis/motion_synthesis.h"
 
-#include <bit>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -49,7 +48,19 @@ struct Block {
   for (std::size_t c = 0; c < 4; ++c) store(data + (kQx + c) * kLanes, b.q[c]);
 }
 
-[[gnu::always_inline]] inline v8f flip_sign(v8f v, v8i sign) { return std::bit_cast<v8f>(std::bit_cast<v8i>(v) ^ sign); }
+// Bit reinterpretation by memcpy (not std::bit_cast: GCC 12's UBSan reports a
+// false null load for bit_cast of vector types).
+[[gnu::always_inline]] inline v8i bits_of(v8f v) {
+  v8i r;
+  std::memcpy(&r, &v, sizeof r);
+  return r;
+}
+[[gnu::always_inline]] inline v8f float_of(v8i v) {
+  v8f r;
+  std::memcpy(&r, &v, sizeof r);
+  return r;
+}
+[[gnu::always_inline]] inline v8f flip_sign(v8f v, v8i sign) { return float_of(bits_of(v) ^ sign); }
 
 // Time blend of one block of one corner motion. Positions: a + alpha (b - a),
 // b first shifted by the corner's cycle displacement in the active lanes when
@@ -73,7 +84,7 @@ template <bool kShift>
   Block out;
   for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
   const v8f dot = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3];
-  const v8i sign = std::bit_cast<v8i>(dot) & static_cast<int>(0x80000000u);
+  const v8i sign = bits_of(dot) & static_cast<int>(0x80000000u);
   const v8f x = blend_k * (1.0f - flip_sign(dot, sign));
   const v8f inv_length = 1.0f + x * (0.5f + x * 0.375f);
   const v8f wa = (1.0f - alpha) * inv_length;
@@ -101,7 +112,7 @@ constexpr std::size_t kTerms = motion::PyramidWeights::kTerms;
   Block out;
   for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + u * (b.p[c] - a.p[c]);
   const v8f dot = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3];
-  const v8i sign = std::bit_cast<v8i>(dot) & static_cast<int>(0x80000000u);
+  const v8i sign = bits_of(dot) & static_cast<int>(0x80000000u);
   const v8f y = flip_sign(dot, sign) - 1.0f;
   const v8f w0 = horner(c0, y);
   const v8f w1 = horner(c1, y);
