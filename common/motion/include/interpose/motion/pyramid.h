@@ -66,10 +66,11 @@ struct PyramidJob {
 };
 
 // Test and benchmark hooks, not for production code. PyramidJob::Run picks,
-// once per process, the widest code path the CPU runs: x86-64-v4 (AVX-512VL:
+// once per process, the widest code path the CPU runs: x86-64-v4 (AVX-512VL,
 // still 8-wide, but 32 vector registers leave room for the series
-// coefficients, measured ~5-10% faster than AVX2 here), x86-64-v3 (AVX2) or baseline x86-64 (SSE2). The hooks let tests
-// check that every path gives bit-identical poses, and benchmarks time each.
+// coefficients: measured 3-8% faster than AVX2, BENCHMARKS.md), x86-64-v3
+// (AVX2) or baseline x86-64 (SSE2). The hooks let tests check that every path
+// gives bit-identical poses, and benchmarks time each.
 enum class PyramidPath : std::uint8_t { kBaseline = 0, kX86_64_V3 = 1, kX86_64_V4 = 2 };
 // The path PyramidJob::Run uses on this machine.
 PyramidPath pyramid_dispatched_path();
