@@ -6,7 +6,11 @@ add_library(interpose_client
   src/synthesis.cpp
   src/clock_sync.cpp
   src/client.cpp
+  src/load_generator.cpp
 )
 add_library(interpose::client ALIAS interpose_client)
 target_include_directories(interpose_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(interpose_client PUBLIC interpose::wire interpose::motion Boost::headers spdlog::spdlog Threads::Threads)
+
+add_executable(interpose-bots src/bots_main.cpp)
+target_link_libraries(interpose-bots PRIVATE interpose::client Boost::program_options)

@@ -199,13 +199,12 @@ void Client::handle(pb::Envelope& envelope) {
     }
     case pb::Envelope::kAvatarLeft: room_.erase(envelope.avatar_left().avatar()); break;
     case pb::Envelope::kUpdate: {
-      const pb::ParameterUpdate& update = envelope.update();
-      AvatarReplica& r = room_[update.avatar()];
-      r.avatar = update.avatar();
+      AvatarReplica& r = room_[envelope.update().avatar()];
+      r.avatar = envelope.update().avatar();
       r.has_update = true;
-      r.update = update;
+      r.update.Swap(envelope.mutable_update());  // no copy; the envelope is parsed into again
       ++stats_.updates_received;
-      if (on_update) on_update(update);
+      if (on_update) on_update(r.update);
       break;
     }
     case pb::Envelope::kPoseChecksum: handle_checksum(envelope.pose_checksum()); break;
