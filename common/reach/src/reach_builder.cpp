@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "interpose/motion/kinematics.h"
 #include "interpose/motion/math.h"
 #include "interpose/reach/reach_query.h"
 #include "interpose/reach/synthetic_actor.h"
@@ -329,13 +330,31 @@ std::optional<ReachBuild> assemble(const Prepared& prep, const ReachExamples& ex
   ReachBuildReport& report = build.report;
   report.node_residual_m.resize(grid.node_count());
   report.node_iterations.resize(grid.node_count());
+  // Node poses optionally made exact for the skeleton (limb-length
+  // conversion) before their site is measured, so refinement fits the pose
+  // that is stored.
+  motion::Pose scratch_pose(n);
+  const auto evaluate_node = [&](std::uint32_t node, const Vec3& q, bool extrapolate, Frame& out_frame) {
+    if (!evaluate(node, q, extrapolate, out_frame)) return false;
+    if (!options.exact_limb_lengths) return true;
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch_pose.set_position(i, out_frame.p[i]);
+      scratch_pose.set_orientation(i, motion::normalize_or_identity(out_frame.q[i]));
+    }
+    if (!motion::LimbLengthJob{prep.skeleton, scratch_pose.view()}.Run()) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+      out_frame.p[i] = scratch_pose.position(i);
+      out_frame.q[i] = scratch_pose.orientation(i);
+    }
+    return true;
+  };
   Frame frame;
   double residual_sum = 0.0;
   for (std::uint32_t node = 0; node < grid.node_count(); ++node) {
     std::array<float, 3> g_array{};
     grid.node_parameter(node, g_array);
     const Vec3 g(g_array[0], g_array[1], g_array[2]);
-    if (!evaluate(node, g, false, frame)) {
+    if (!evaluate_node(node, g, false, frame)) {
       if (error) *error = "reach builder: grid node " + std::to_string(node) + " at " + fmt(g) + " m is not bounded by the examples";
       return std::nullopt;
     }
@@ -345,7 +364,7 @@ std::optional<ReachBuild> assemble(const Prepared& prep, const ReachExamples& ex
     Frame candidate;
     while (glm::length(residual) > options.tolerance_m && iterations < options.max_refine_iterations) {
       q -= residual;
-      if (!evaluate(node, q, true, candidate)) break;
+      if (!evaluate_node(node, q, true, candidate)) break;
       const Vec3 r = prep.site.of(candidate) - g;
       ++iterations;
       if (glm::length(r) >= glm::length(residual)) break;  // no progress: keep the best

@@ -57,6 +57,27 @@ TEST(ReachBuilder, GridIsRuntimeDataForADatabaseWithReportedBytesAndAccuracy) {
   for (int d = 0; d < 3; ++d) EXPECT_FLOAT_EQ(build.grid.grid.axis(d).spacing, ReachGridOptions{}.spacing[d]);
 }
 
+TEST(ReachBuilder, NodePosesObeyTheSkeletonUnlessAskedNotTo) {
+  const ReachSpace& space = test::default_space();
+  float worst = 0.0f;
+  for (std::uint32_t node = 0; node < space.grid->grid.node_count(); ++node)
+    worst = std::max(worst, max_relative_limb_length_error(motion::tracker_figure(), space.node_pose(node)));
+  EXPECT_LE(worst, 1e-5f);
+
+  ReachGridOptions raw;
+  raw.exact_limb_lengths = false;
+  std::string error;
+  const auto build = build_reach_grid(test::default_session(), raw, &error);
+  ASSERT_TRUE(build.has_value()) << error;
+  EXPECT_LE(build->report.max_residual_m, 1e-5f);
+  const auto raw_space = ReachSpace::Create(motion::tracker_figure(), build->grid, &error);
+  ASSERT_TRUE(raw_space.has_value()) << error;
+  float raw_worst = 0.0f;
+  for (std::uint32_t node = 0; node < raw_space->grid->grid.node_count(); ++node)
+    raw_worst = std::max(raw_worst, max_relative_limb_length_error(motion::tracker_figure(), raw_space->node_pose(node)));
+  EXPECT_GT(raw_worst, 1e-3f);  // interpolated examples shorten the line links
+}
+
 TEST(ReachBuilder, DefaultBuildIsDeterministic) {
   const ReachBuild again = build_default_reach_grid();
   EXPECT_EQ(again.grid.grid, test::default_build().grid.grid);

@@ -82,8 +82,9 @@ TEST(ReachJob, DirectRefinedAndLimbLengthAccuracyOverRandomTargets) {
     EXPECT_EQ(o.converged, o.hand_error_m <= 1e-4f);
     o = run(t, true, 0, pose);
     limb_enforced.push_back(max_relative_limb_length_error(motion::tracker_figure(), pose));
-    o = run(t, true, 8, pose);
+    o = run(t, true, 4, pose);
     refined_enforced.push_back(o.hand_error_m);
+    EXPECT_LE(o.iterations, 4u);
     EXPECT_LE(max_relative_limb_length_error(motion::tracker_figure(), pose), 1e-5f);
   }
   EXPECT_LE(test::quantile(direct, 0.95), 0.010f);

@@ -18,7 +18,8 @@
 //  4. Node refinement: the three stages fix one coordinate each, so the other
 //     two drift a little (lines are not straight). For each node g the builder
 //     iterates q <- q - (site(V(q)) - g), where V is stages 1-3 evaluated at q,
-//     until |site - g| <= tolerance_m or max_refine_iterations. The residual
+//     until |site - g| <= tolerance_m or max_refine_iterations, V including
+//     the limb-length conversion when exact_limb_lengths is set. The residual
 //     of every node is reported. (Iteration lives here so run time is direct.)
 // The grid box is, per dimension, the largest range every line (x), every
 // column of lines (y) and every set of planes (z) brackets, filled with nodes
@@ -65,6 +66,11 @@ struct ReachGridOptions {
   std::array<float, 3> spacing{0.04f, 0.05f, 0.04f};  // metres per dimension (x, y, z), > 0
   // Explicit axes instead of the automatic box. Every node must be bounded.
   std::optional<std::array<motion::GridAxis, 3>> axes;
+  // Limb-length conversion (motion::LimbLengthJob) of every node pose before
+  // its site is measured and refined: stored nodes obey the skeleton exactly,
+  // so run-time interpolation is close to it and enforcement moves the hand
+  // less. Off: nodes keep the raw interpolated line lengths.
+  bool exact_limb_lengths = true;
   std::uint32_t max_refine_iterations = 8;  // node refinement bound (0: stages 1-3 only)
   float tolerance_m = 1e-6f;                // node refinement stop, metres
 };
