@@ -130,4 +130,13 @@ HandSample sample_path(const HandPath& path, double t) {
   return {motion::lerp(a.position, b.position, u), a.on_board && b.on_board};
 }
 
+std::vector<HandSample> sample_path_at_rate(const HandPath& path, double rate_hz) {
+  std::vector<HandSample> samples;
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || path.points.empty()) return samples;
+  const auto count = static_cast<std::size_t>(std::ceil(path.duration * rate_hz - 1e-9)) + 1;
+  samples.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) samples.push_back(sample_path(path, std::min(path.duration, k / rate_hz)));
+  return samples;
+}
+
 }  // namespace interpose::writing

@@ -1,8 +1,10 @@
 // BVH parser: accepted syntax variants and one test per error case.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "interpose/bvh/raw.h"
 #include "interpose_test_helpers.h"
@@ -300,6 +302,54 @@ TEST(BvhParseErrors, AbsurdSizes) {
   std::string deep = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\n";
   for (int i = 1; i <= 4096; ++i) deep += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
   expect_error(deep, 4 + 4096 * 3 - 2, "too many joints (more than 4096)");
+}
+
+TEST(BvhParseErrors, NoChannelsButFrameValues) {
+  const std::string text = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0.5\n";
+  expect_error(text, 9, "the hierarchy has no channels, so no frame values are expected, got '0.5'");
+}
+
+// Damaged input never crashes or hangs: random byte edits, insertions,
+// deletions and truncations of a valid file either parse into a consistent
+// clip or fail with a line inside the text (this also runs under ASan/UBSan).
+TEST(BvhParse, DamagedInputFailsCleanly) {
+  std::mt19937 rng(1234);
+  const std::string base = kSmall;
+  const char alphabet[] = "{}\n\r\t -+.0123456789eEXYZpositionrtJOINTEndSiteFrames:MOTION\0\xff";
+  int parsed = 0, failed = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % (text.size() + 1);
+      const char c = alphabet[rng() % (sizeof alphabet - 1)];
+      switch (rng() % 4) {
+        case 0: if (at < text.size()) text[at] = c; break;
+        case 1: text.insert(text.begin() + static_cast<long>(at), c); break;
+        case 2: if (at < text.size()) text.erase(at, 1 + rng() % 8); break;
+        case 3: text.resize(at); break;
+      }
+    }
+    ParseError error;
+    const auto clip = parse(text, "fuzz.bvh", &error);
+    std::size_t lines = 1;
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++lines;
+    if (clip) {
+      ++parsed;
+      ASSERT_EQ(clip->values.size(), clip->frame_count * clip->channel_count) << text;
+      ASSERT_GT(clip->frame_time, 0.0);
+      for (float v : clip->values) ASSERT_TRUE(std::isfinite(v));
+      for (std::size_t j = 1; j < clip->joints.size(); ++j) ASSERT_LT(clip->joints[j].parent, static_cast<int>(j));
+    } else {
+      ++failed;
+      ASSERT_FALSE(error.message.empty());
+      ASSERT_GE(error.line, 1u) << error.to_string();
+      ASSERT_LE(error.line, lines) << error.to_string() << "\n" << text;
+    }
+  }
+  EXPECT_GT(failed, 1000);
+  EXPECT_GT(parsed, 10);  // some edits are harmless (e.g. a digit changed)
 }
 
 }  // namespace

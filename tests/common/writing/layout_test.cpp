@@ -2,6 +2,8 @@
 // off it while up, letter height, board orientation, timing, errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "interpose/writing/layout.h"
 #include "interpose_test_helpers.h"
 
@@ -60,10 +62,11 @@ TEST(WritingLayout, PenDownStaysOnTheBoardPenUpLeavesIt) {
     for (float u : {0.25f, 0.5f, 0.75f}) {
       const HandSample s = sample_path(path, a.time + u * (p.time - a.time));
       EXPECT_EQ(s.pen_down, a.on_board && p.on_board);
-      if (s.pen_down)
+      if (s.pen_down) {
         EXPECT_NEAR(height_above(board, s.position), 0.0f, 1e-5f);
-      else
+      } else {
         EXPECT_GT(height_above(board, s.position), 0.2f * options.lift);
+      }
     }
   }
   // The pen goes down once per stroke, and leaves the board after each.
@@ -108,10 +111,11 @@ TEST(WritingLayout, BoardOrientationIsHonoured) {
   const Board wall{Vec3(2, 0, 0), Vec3(0, 0, 1), Vec3(0, 1, 0)};
   EXPECT_TRUE(VecNear(wall.normal(), Vec3(-1, 0, 0), 1e-6f));
   for (const PathPoint& p : layout_or_die("W", wall).points) {
-    if (p.on_board)
+    if (p.on_board) {
       EXPECT_NEAR(p.position.x, 2.0f, 1e-6f);
-    else
+    } else {
       EXPECT_NEAR(p.position.x, 2.0f - 0.03f, 1e-6f);
+    }
   }
   // Non-unit right/up are normalized.
   const Board scaled{Vec3(0), Vec3(3, 0, 0), Vec3(0, 0.5f, 0)};
@@ -146,6 +150,28 @@ TEST(WritingLayout, TimesFollowTheSpeeds) {
   // Faster pen, shorter path in time.
   options.pen_speed = 0.2f;
   EXPECT_LT(layout_or_die("K7", {}, options).duration, path.duration);
+}
+
+TEST(WritingLayout, SamplingAtAFrameRate) {
+  const HandPath path = layout_or_die("OK");
+  const auto frames = sample_path_at_rate(path, 60.0);
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(std::ceil(path.duration * 60.0)) + 1);
+  EXPECT_TRUE(VecNear(frames.front().position, path.points.front().position, 0.0f));
+  EXPECT_TRUE(VecNear(frames.back().position, path.points.back().position, 0.0f));
+  std::size_t down = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const HandSample s = sample_path(path, std::min(path.duration, k / 60.0));
+    EXPECT_EQ(frames[k].position, s.position);
+    EXPECT_EQ(frames[k].pen_down, s.pen_down);
+    down += frames[k].pen_down;
+    // Consecutive frames are at most one frame of the faster speed apart.
+    if (k > 0) {
+      EXPECT_LE(glm::length(frames[k].position - frames[k - 1].position), 0.3f / 60.0f + 1e-6f);
+    }
+  }
+  EXPECT_GT(down, frames.size() / 3);
+  EXPECT_TRUE(sample_path_at_rate(path, 0.0).empty());
+  EXPECT_TRUE(sample_path_at_rate(path, NAN).empty());
 }
 
 TEST(WritingLayout, SpacesAdvanceWithoutInk) {

@@ -75,6 +75,13 @@ std::optional<HandPath> layout_text(std::string_view text, const Board& board, c
                                     std::string* error);
 
 // Hand position at time t (clamped to [0, duration]), linear along segments.
+// At a vertex shared by a pen-up and a pen-down segment, the later segment's
+// state is reported.
 HandSample sample_path(const HandPath& path, double t);
+
+// Samples at t = k / rate_hz for k = 0 .. ceil(duration * rate_hz) (the last
+// one clamped to the end), e.g. one target per animation frame. rate_hz must
+// be finite and > 0 (else empty).
+std::vector<HandSample> sample_path_at_rate(const HandPath& path, double rate_hz);
 
 }  // namespace interpose::writing
