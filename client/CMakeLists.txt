@@ -7,6 +7,7 @@ add_library(interpose_client
   src/clock_sync.cpp
   src/client.cpp
   src/load_generator.cpp
+  src/scenario.cpp
 )
 add_library(interpose::client ALIAS interpose_client)
 target_include_directories(interpose_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -14,3 +15,6 @@ target_link_libraries(interpose_client PUBLIC interpose::wire interpose::motion 
 
 add_executable(interpose-bots src/bots_main.cpp)
 target_link_libraries(interpose-bots PRIVATE interpose::client Boost::program_options)
+
+add_executable(interpose-client src/client_main.cpp)
+target_link_libraries(interpose-client PRIVATE interpose::client Boost::program_options)
