@@ -154,6 +154,25 @@ TEST(BvhRealData, HandCheckedIclone) {
   EXPECT_TRUE(VecNear(clip.poses[0].position(index_of(clip, "CC_Base_Hip")), Vec3(-0.00074141f, 1.05214241f, 0.00507466f), 2e-6f));
 }
 
+TEST(BvhRealData, HandCheckedSlopeClip) {
+  REQUIRE_MOCAP(dir);
+  // Mixed line endings; root Zrotation Yrotation Xrotation, joints Zrotation Xrotation Yrotation.
+  const Clip clip = import(dir / "cmu_074_14_walk-up-slope-1.bvh");
+  EXPECT_EQ(clip.unit, LengthUnit::kCentimetre);
+  // Frame 0: hip channels 39.1951 85.5886 213.005 | 0 0 0: hip = (39.1951, 85.5886, 213.005) cm, identity.
+  // abdomen OFFSET (0, 20.6881, -0.73152): abdomen = (39.1951, 106.2767, 212.27348).
+  // abdomen rotation Z 2.72258, X 0.000518373, Y 0.0736201: Ra = Rz Rx Ry
+  //   = [0.998870 -0.047500 0.001284; 0.047500 0.998871 0.000052; -0.001285 0.000009 0.999999]
+  // chest OFFSET (0, 11.7043, -0.48768):
+  //   Ra * OFFSET = (-0.047500*11.7043 + 0.001284*-0.48768, 0.998871*11.7043 + 0.000052*-0.48768,
+  //                  0.000009*11.7043 + 0.999999*-0.48768) = (-0.556582, 11.691063, -0.487574)
+  //   chest = (38.638518, 117.967763, 211.785906) cm.
+  const motion::Pose& p = clip.poses[0];
+  EXPECT_TRUE(VecNear(p.position(index_of(clip, "hip")), Vec3(0.391951f, 0.855886f, 2.13005f), 1e-6f));
+  EXPECT_TRUE(VecNear(p.position(index_of(clip, "abdomen")), Vec3(0.391951f, 1.062767f, 2.1227348f), 1e-6f));
+  EXPECT_TRUE(VecNear(p.position(index_of(clip, "chest")), Vec3(0.38638518f, 1.17967763f, 2.11785906f), 2e-6f));
+}
+
 TEST(BvhRealData, HandCheckedBandaiIsNotDoubled) {
   REQUIRE_MOCAP(dir);
   const Clip clip = import(dir / "bandai2_walk_normal_001.bvh");
