@@ -8,21 +8,91 @@ namespace interpose::motion {
 
 namespace {
 
-// Eberly's series for sin(t th) / sin(th) in powers of y = cos(th) - 1:
+// The slerp weight sin(t th) / sin(th) as a polynomial of degree kTerms - 1 in
+// y = cos(th) - 1, y in [-1, 0] (th = half the rotation angle, after the
+// shortest-arc flip). Eberly's series ("A Fast and Accurate Algorithm for
+// Computing SLERP", 2011) gives its Taylor-like expansion
 //   b_0 = t, b_i = b_{i-1} (t^2 u_i - v_i), u_i = 1 / (i (2i + 1)), v_i = i / (2i + 1),
-// with the last term scaled by mu to account for the truncated tail.
+// which converges only like 2^-i at y = -1. Chebyshev economization on [-1, 0]
+// (expand the long series in Chebyshev polynomials of x = 2y + 1, drop the
+// terms of degree >= kTerms, convert back to powers of y) gives a near-minimax
+// polynomial converging ~5.8x per term: 6 terms are within 0.0004 degree of
+// exact slerp where 8 terms of the series itself were 0.0019 degree. Economization is linear,
+// and b_i(t) = t P_i(t^2) with P_i a polynomial, so each coefficient is
+// t Q_k(t^2) with a fixed table Q, built at compile time with + * / only
+// (deterministic). Q_k is kept to degree 5 in t^2: the first dropped
+// coefficient is below 1e-6, and the measured slerp error does not change.
 constexpr std::size_t kTerms = PyramidWeights::kTerms;
-constexpr double kMu = 1.85298109240830;
+constexpr int kSeriesTerms = 28;  // terms of Eberly's series economized (tail < 1e-8 at y = -1)
+constexpr int kTableDegree = 6;   // terms of Q_k in t^2 kept
 
-void series_coefficients(double t, std::array<float, kTerms>& out) {
-  double b = t;
-  out[0] = static_cast<float>(b);
-  for (std::size_t i = 1; i < kTerms; ++i) {
-    double u = 1.0 / (i * (2.0 * i + 1.0));
-    double v = static_cast<double>(i) / (2.0 * i + 1.0);
-    if (i == kTerms - 1) u *= kMu, v *= kMu;
-    b *= t * t * u - v;
-    out[i] = static_cast<float>(b);
+struct EconomizedTable {
+  double q[kTerms][kTableDegree];
+};
+
+constexpr EconomizedTable make_economized_table() {
+  constexpr int n = static_cast<int>(kTerms);
+  constexpr int N = kSeriesTerms;
+  double binomial[N + 1][N + 1] = {};
+  for (int i = 0; i <= N; ++i) {
+    binomial[i][0] = 1.0;
+    for (int j = 1; j <= i; ++j) binomial[i][j] = binomial[i - 1][j - 1] + (j < i ? binomial[i - 1][j] : 0.0);
+  }
+  double pow2[2 * N + 2] = {};  // pow2[e + N] = 2^e
+  pow2[N] = 1.0;
+  for (int e = 1; e <= N + 1; ++e) pow2[N + e] = pow2[N + e - 1] * 2.0;
+  for (int e = 1; e <= N; ++e) pow2[N - e] = pow2[N - e + 1] / 2.0;
+  // Chebyshev T_k(x) in powers of x.
+  double chebyshev[N][N] = {};
+  chebyshev[0][0] = 1.0;
+  chebyshev[1][1] = 1.0;
+  for (int k = 2; k < N; ++k)
+    for (int m = 0; m < N; ++m) chebyshev[k][m] = (m > 0 ? 2.0 * chebyshev[k - 1][m - 1] : 0.0) - chebyshev[k - 2][m];
+  // economized[k][i]: coefficient of y^k in the economization of y^i.
+  double economized[n][N] = {};
+  for (int i = 0; i < N; ++i) {
+    double in_chebyshev[N] = {};
+    for (int j = 0; j <= i; ++j) {  // y^i = 2^-i sum_j C(i, j) (-1)^(i-j) x^j
+      const double xj = binomial[i][j] * ((i - j) % 2 ? -1.0 : 1.0) * pow2[N - i];
+      for (int k = j; k >= 0; k -= 2) {  // x^j = 2^(1-j) sum_k C(j, (j-k)/2) T_k, halved for k = 0
+        double c = binomial[j][(j - k) / 2] * pow2[N + 1 - j];
+        if (k == 0) c /= 2.0;
+        in_chebyshev[k] += xj * c;
+      }
+    }
+    double in_x[N] = {};
+    for (int k = 0; k < n; ++k)
+      for (int m = 0; m <= k; ++m) in_x[m] += in_chebyshev[k] * chebyshev[k][m];
+    for (int m = 0; m < n; ++m)  // x^m = (2y + 1)^m
+      for (int l = 0; l <= m; ++l) economized[l][i] += in_x[m] * binomial[m][l] * pow2[N + l];
+  }
+  // P_i(s) with b_i(t) = t P_i(t^2).
+  double series[N][N] = {};
+  series[0][0] = 1.0;
+  for (int i = 1; i < N; ++i) {
+    const double u = 1.0 / (i * (2.0 * i + 1.0));
+    const double v = static_cast<double>(i) / (2.0 * i + 1.0);
+    for (int m = 0; m <= i; ++m) series[i][m] = (m > 0 ? u * series[i - 1][m - 1] : 0.0) - v * series[i - 1][m];
+  }
+  EconomizedTable table{};
+  for (int k = 0; k < n; ++k)
+    for (int m = 0; m < kTableDegree; ++m) {
+      double sum = 0.0;
+      for (int i = 0; i < N; ++i) sum += economized[k][i] * series[i][m];
+      table.q[k][m] = sum;
+    }
+  return table;
+}
+
+constexpr EconomizedTable kEconomized = make_economized_table();
+
+// Coefficients (powers of y) of the weight sin(t th) / sin(th).
+void weight_coefficients(double t, std::array<float, kTerms>& out) {
+  const double s = t * t;
+  for (std::size_t k = 0; k < kTerms; ++k) {
+    double q = kEconomized.q[k][kTableDegree - 1];
+    for (int m = kTableDegree - 1; m-- > 0;) q = q * s + kEconomized.q[k][m];
+    out[k] = static_cast<float>(t * q);
   }
 }
 
@@ -49,12 +119,13 @@ INTERPOSE_INLINE v8i bits(v8f v) { return reinterpret_cast<v8i>(v); }
 INTERPOSE_INLINE v8f from_bits(v8i v) { return reinterpret_cast<v8f>(v); }
 INTERPOSE_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
 
-// Estrin's scheme for the kTerms = 8 series: the same 7 multiplies and 7 adds
-// as Horner, but a dependency chain of 3 steps instead of 7.
-static_assert(kTerms == 8, "estrin() is written out for 8 terms");
+// Estrin's scheme for the kTerms = 6 polynomial: 5 multiplies and 5 adds as
+// Horner (plus y^2 and y^4, shared by both weights), but a dependency chain of
+// 3 steps instead of 5.
+static_assert(kTerms == 6, "estrin() is written out for 6 terms");
 INTERPOSE_INLINE v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
-  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y, p67 = c[6] + c[7] * y;
-  return (p01 + p23 * y2) + (p45 + p67 * y2) * y4;
+  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y;
+  return (p01 + p23 * y2) + p45 * y4;
 }
 
 // Input checks accumulated over a whole Run, tested once at the end: the
@@ -232,8 +303,8 @@ JobStatus PyramidWeights::Compute(std::span<const float> coefficients, PyramidWe
   out->dimensions = coefficients.size();
   for (std::size_t d = 0; d < coefficients.size(); ++d) {
     out->u[d] = coefficients[d];
-    series_coefficients(1.0 - static_cast<double>(coefficients[d]), out->c0[d]);
-    series_coefficients(static_cast<double>(coefficients[d]), out->c1[d]);
+    weight_coefficients(1.0 - static_cast<double>(coefficients[d]), out->c0[d]);
+    weight_coefficients(static_cast<double>(coefficients[d]), out->c1[d]);
   }
   return JobStatus::Ok();
 }

@@ -114,17 +114,33 @@ std::vector<float> random_coefficients(std::mt19937& rng, std::size_t p) {
   return u;
 }
 
-TEST(PyramidWeights, ComputeStoresCoefficients) {
-  const float u[3] = {0.0f, 0.25f, 1.0f};
+// The weight polynomials approximate sin(t th) / sin(th) over the whole range
+// y = cos(th) - 1 in [-1, 0], for the lower (t = 1 - u) and upper (t = u) operand.
+TEST(PyramidWeights, ComputeGivesTheSlerpWeightPolynomials) {
+  for (const float u : {0.0f, 0.1f, 0.25f, 0.5f, 0.77f, 1.0f}) {
+    const float coefficients[2] = {0.5f, u};
+    PyramidWeights w;
+    ASSERT_TRUE(PyramidWeights::Compute(coefficients, &w));
+    EXPECT_EQ(w.dimensions, 2u);
+    EXPECT_EQ(w.u[1], u);
+    for (int i = 0; i <= 100; ++i) {
+      const double y = -i / 100.0;
+      const double th = std::acos(1.0 + y);
+      auto exact = [&](double t) { return th < 1e-9 ? t : std::sin(t * th) / std::sin(th); };
+      double w0 = 0.0, w1 = 0.0;
+      for (std::size_t k = PyramidWeights::kTerms; k-- > 0;) {
+        w0 = w0 * y + w.c0[1][k];
+        w1 = w1 * y + w.c1[1][k];
+      }
+      EXPECT_NEAR(w0, exact(1.0 - u), 1e-5) << "u " << u << " y " << y;
+      EXPECT_NEAR(w1, exact(u), 1e-5) << "u " << u << " y " << y;
+    }
+  }
+  // u = 0: the upper operand has exactly zero weight.
+  const float zero[1] = {0.0f};
   PyramidWeights w;
-  ASSERT_TRUE(PyramidWeights::Compute(u, &w));
-  EXPECT_EQ(w.dimensions, 3u);
-  EXPECT_EQ(w.u[1], 0.25f);
-  // The leading series term of each weight is the lerp weight (the small-angle limit).
-  EXPECT_FLOAT_EQ(w.c0[1][0], 0.75f);
-  EXPECT_FLOAT_EQ(w.c1[1][0], 0.25f);
-  EXPECT_FLOAT_EQ(w.c0[0][0], 1.0f);
-  EXPECT_FLOAT_EQ(w.c1[0][0], 0.0f);
+  ASSERT_TRUE(PyramidWeights::Compute(zero, &w));
+  for (const float c : w.c1[0]) EXPECT_EQ(c, 0.0f);
 }
 
 TEST(PyramidWeights, RejectsBadCoefficients) {
@@ -288,7 +304,7 @@ TEST(Pyramid, SeriesSlerpErrorBoundOverTheWholeAngleRange) {
   }
   RecordProperty("max_error_degrees", std::to_string(worst / kDeg));
   std::printf("series slerp: max error %.3g degrees (at a %.2f degree rotation)\n", worst / kDeg, worst_angle / kDeg);
-  EXPECT_LT(worst, kMaxOrientationError / 4) << "keep a 4x margin under the 0.01 degree bar";
+  EXPECT_LT(worst, kMaxOrientationError / 10) << "keep a 10x margin under the 0.01 degree bar";
 }
 
 TEST(Pyramid, IsContinuousAcrossCellBoundaries) {

@@ -5,17 +5,17 @@
 // exactly 2^p - 1 pairwise interpolations per degree of freedom. Positions are
 // lerped; orientations are slerped along the shortest arc.
 //
-// Slerp here is the vectorized, trig-free series of Eberly ("A Fast and
-// Accurate Algorithm for Computing SLERP", 2011): sin(t th)/sin(th) as a
-// polynomial in (cos th - 1) whose coefficients depend only on t, so they are
-// computed once per Run per dimension and shared by every segment and every
-// time sample. Error against exact slerp, measured and asserted by
-// tests/common/motion/pyramid_test.cpp: one pairwise slerp is within 0.0019
-// degree at any angle (worst near 165 degrees of relative rotation); a whole
-// pyramid against the scalar reference pyramid (math.h slerp at every level)
-// within 0.01 degree for p = 1..6 (measured up to ~0.008 degree with unrelated
-// or near-180-degree corners at p = 5..6, ~2e-5 degree with corners within 60
-// degrees of each other). Output orientations are normalized.
+// Slerp here is vectorized and trig-free: sin(t th)/sin(th) as a polynomial of
+// degree kTerms - 1 in (cos th - 1) whose coefficients depend only on t, so
+// they are computed once per window (PyramidWeights) and shared by every
+// segment and every time sample. The polynomial is the Chebyshev economization
+// on [-1, 0] of Eberly's series ("A Fast and Accurate Algorithm for Computing
+// SLERP", 2011), i.e. near-minimax. Error against exact slerp, measured and
+// asserted by tests/common/motion/pyramid_test.cpp: one pairwise slerp is
+// within 0.0005 degree at any angle; a whole pyramid against the scalar
+// reference pyramid (math.h slerp at every level) within 0.01 degree for
+// p = 1..6 at any angle, including near-180-degree rotations and q / -q
+// mixes. Output orientations are normalized.
 //
 // Determinism: only IEEE add/mul/div/sqrt are used, with FP contraction off
 // (no FMA) and no approximate reciprocals, each lane through the same
@@ -36,7 +36,7 @@ namespace interpose::motion {
 // Per-dimension slerp weights for one set of coefficients: computed once per
 // window, reused for every time sample of a motion.
 struct PyramidWeights {
-  static constexpr std::size_t kTerms = 8;
+  static constexpr std::size_t kTerms = 6;
   std::size_t dimensions = 0;
   std::array<float, kMaxGridDimensions> u{};
   // Polynomial coefficients (in powers of cos(theta) - 1) of the weight of the
