@@ -17,9 +17,10 @@ namespace {
 // (expand the long series in Chebyshev polynomials of x = 2y + 1, drop the
 // terms of degree >= kTerms, convert back to powers of y) gives a near-minimax
 // polynomial converging ~5.8x per term: 6 terms are within 0.0004 degree of
-// exact slerp where 8 terms of the series itself were 0.0019 degree. Economization is linear,
-// and b_i(t) = t P_i(t^2) with P_i a polynomial, so each coefficient is
-// t Q_k(t^2) with a fixed table Q, built at compile time with + * / only
+// exact slerp where 8 terms of the series itself were 0.0019 degree.
+// Economization is linear, and b_i(t) = t P_i(t^2) with P_i a polynomial, so
+// each coefficient is t Q_k(t^2) with a fixed table Q, built at compile time
+// with + * / only
 // (deterministic). Q_k is kept to degree 5 in t^2: the first dropped
 // coefficient is below 1e-6, and the measured slerp error does not change.
 constexpr std::size_t kTerms = PyramidWeights::kTerms;
