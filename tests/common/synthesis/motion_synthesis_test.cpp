@@ -1,5 +1,7 @@
 #include "interpose/synthesis/motion_synthesis.h"
 
+#include "interpose/motion/pyramid.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -198,15 +200,41 @@ TEST(MotionFrameJob, WrapPolicyLoopsAndShiftsTheLastIntervalByTheDisplacement) {
   EXPECT_EQ(motion::validate_pose(mid), nullptr);
 }
 
-TEST(MotionFrameJob, BaselineAndDispatchedPathsAreBitIdentical) {
+TEST(MotionFrameJob, EveryInstructionSetPathIsBitIdentical) {
   const motion::Database db = random_motion_database({.segments = 29, .dimensions = 3, .sample_count = 9});
   const MotionWindow w = window_at(db, {0.37f, 0.61f, 0.13f});
+  const synthesis::SynthesisPath paths[] = {synthesis::SynthesisPath::kBaseline, synthesis::SynthesisPath::kX86_64_V3,
+                                            synthesis::SynthesisPath::kX86_64_V4};
+  int compared = 0;
   for (int i = 0; i < 50; ++i) {
-    motion::Pose a(w.segment_count), b(w.segment_count);
     const double t = w.duration * i / 49.0;
-    ASSERT_TRUE((synthesis::MotionFrameJob{&w, t, a.view()}.Run()));
-    ASSERT_TRUE(synthesis::run_motion_frame_baseline_for_testing({&w, t, b.view()}));
-    EXPECT_EQ(std::memcmp(a.view().data, b.view().data, a.view().floats().size_bytes()), 0) << "time " << t;
+    motion::Pose dispatched(w.segment_count);
+    ASSERT_TRUE((synthesis::MotionFrameJob{&w, t, dispatched.view()}.Run()));
+    for (const synthesis::SynthesisPath path : paths) {
+      motion::Pose forced(w.segment_count);
+      if (!synthesis::run_motion_frame_on_path_for_testing({&w, t, forced.view()}, path)) continue;  // CPU lacks it
+      ++compared;
+      EXPECT_EQ(std::memcmp(dispatched.view().data, forced.view().data, forced.view().floats().size_bytes()), 0)
+          << "time " << t << " path " << static_cast<int>(path);
+    }
+  }
+  EXPECT_GE(compared, 50) << "at least the baseline path must run";
+}
+
+// At an exact sample time the time blend is the identity, and the pyramid is
+// the motion core's arithmetic: the frame equals PyramidJob on those samples.
+TEST(MotionFrameJob, AtSampleTimesEqualsTheStaticPosePyramidBitForBit) {
+  const motion::Database db = random_motion_database({.segments = 31, .dimensions = 3, .sample_count = 9});
+  const MotionWindow w = window_at(db, {0.37f, 0.61f, 0.13f});
+  for (std::uint32_t k = 0; k < 9; ++k) {
+    motion::Pose frame_pose(31), static_pose(31);
+    // k / 8 is exact in binary, so lookup_sample lands on sample k with alpha 0.
+    ASSERT_TRUE((synthesis::MotionPhaseJob{&w, k / 8.0, frame_pose.view()}.Run()));
+    std::array<motion::PoseConstView, 8> corners;
+    for (std::size_t c = 0; c < 8; ++c) corners[c] = db.node_pose(0, w.location.corner_nodes[c], k);
+    ASSERT_TRUE((motion::PyramidJob{corners, &w.weights, static_pose.view()}.Run()));
+    EXPECT_EQ(std::memcmp(frame_pose.view().data, static_pose.view().data, static_pose.view().floats().size_bytes()), 0)
+        << "sample " << k;
   }
 }
 

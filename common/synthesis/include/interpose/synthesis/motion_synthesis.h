@@ -32,7 +32,7 @@
 //
 // Determinism: only IEEE add/sub/mul/div/sqrt in a fixed order (FP
 // contraction is off project-wide; no rsqrt, no FMA), on both dispatch paths
-// (AVX2 and baseline): every client computes bit-identical poses from the
+// (AVX-512VL, AVX2 and baseline): every client computes bit-identical poses from the
 // same database, parameters and time. MotionClipJob frame k is bit-identical
 // to MotionFrameJob at time start_seconds + k / frame_rate_hz.
 //
@@ -95,8 +95,10 @@ struct MotionClipJob {
   JobStatus Run() const;
 };
 
-// The frame job forced onto the baseline x86-64 path (the AVX2 path is chosen
-// at run time when the CPU has it): tests assert both are bit-identical.
-JobStatus run_motion_frame_baseline_for_testing(const MotionFrameJob& job);
+// The frame job forced onto one instruction-set path (Run picks the best the
+// CPU has: x86-64-v4, then v3, then baseline). Fails when the CPU lacks the
+// path. Tests assert every path is bit-identical.
+enum class SynthesisPath { kBaseline, kX86_64_V3, kX86_64_V4 };
+JobStatus run_motion_frame_on_path_for_testing(const MotionFrameJob& job, SynthesisPath path);
 
 }  // namespace interpose::synthesis
