@@ -394,6 +394,8 @@ class Parser {
 
 std::optional<RawClip> parse(std::string_view text, std::string_view source_name, ParseError* error,
                              const ParseLimits& limits) {
+  // A UTF-8 byte order mark (some Windows exporters write one) is not content.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   try {
     Parser parser(text, limits);
     RawClip clip = parser.run();

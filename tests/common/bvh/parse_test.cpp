@@ -104,7 +104,8 @@ TEST(BvhParse, LineEndingsAndWhitespaceDoNotMatter) {
       crlf += c, cr += c, mixed += c, messy += c;
     }
   }
-  for (const std::string* text : {&crlf, &cr, &mixed, &messy}) {
+  std::string bom = "\xEF\xBB\xBF" + std::string(kSmall);
+  for (const std::string* text : {&crlf, &cr, &mixed, &messy, &bom}) {
     ParseError error;
     const auto clip = parse_string(*text, &error);
     ASSERT_TRUE(clip) << error.to_string();

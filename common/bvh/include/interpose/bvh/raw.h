@@ -7,8 +7,8 @@
 // from {X,Y,Z}position / {X,Y,Z}rotation in any order; then "MOTION",
 // "Frames: N", "Frame Time: T" and N lines of values, one frame per line.
 // Line ends may be LF, CRLF or lone CR, mixed freely; spaces, tabs and blank
-// lines anywhere. Numbers are parsed with std::from_chars (a leading '+' is
-// accepted).
+// lines anywhere; a leading UTF-8 byte order mark is skipped. Numbers are
+// parsed with std::from_chars (a leading '+' is accepted).
 //
 // Rejected, with "file:line: what was expected, got what": missing or
 // truncated hierarchy, unbalanced braces, a JOINT without '{', a missing
@@ -63,6 +63,7 @@ struct RawClip {
   double frame_time = 0.0;        // seconds, > 0 and finite
   std::vector<float> values;      // frame-major: frame_count * channel_count, all finite
 
+  // f < frame_count, joint < joints.size(), k < that joint's channel count.
   std::span<const float> frame(std::size_t f) const {
     return std::span<const float>(values).subspan(f * channel_count, channel_count);
   }
