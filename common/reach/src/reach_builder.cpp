@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -23,6 +25,7 @@ namespace {
 constexpr float kSecantTolerance = 2e-7f;  // metres; about float resolution of a site coordinate
 constexpr int kSecantIterations = 12;
 constexpr float kMaxExtrapolation = 0.5f;  // refinement may leave a bracket by this fraction of it
+constexpr double kMaxCloudExtrapolation = 1.0;  // most negative barycentric weight during cloud refinement
 
 std::string fmt(float v) {
   char buffer[32];
@@ -358,18 +361,55 @@ std::optional<ReachBuild> assemble(const Prepared& prep, const ReachExamples& ex
       if (error) *error = "reach builder: grid node " + std::to_string(node) + " at " + fmt(g) + " m is not bounded by the examples";
       return std::nullopt;
     }
+    // Newton on the query point with a Broyden-updated Jacobian (identity
+    // first: each stage already fixes its own coordinate; updates kept while
+    // det J stays in (0.2, 5)), step halved up to 3 times when it does not
+    // reduce the residual. If even that fails, the Jacobian is re-estimated
+    // once by forward differences (1 mm) and the iteration retried. The best
+    // pose is kept.
     Vec3 residual = prep.site.of(frame) - g;
     Vec3 q = g;
+    glm::mat3 jacobian(1.0f);
+    bool differenced = false;
     std::uint32_t iterations = 0;
     Frame candidate;
+    const auto difference_jacobian = [&]() {
+      constexpr float kH = 1e-3f;
+      glm::mat3 j(1.0f);
+      for (int d = 0; d < 3; ++d) {
+        Vec3 dq(0.0f);
+        dq[d] = kH;
+        if (!evaluate_node(node, q + dq, true, candidate)) {
+          dq[d] = -kH;
+          if (!evaluate_node(node, q + dq, true, candidate)) return false;
+        }
+        j[d] = (prep.site.of(candidate) - g - residual) / dq[d];  // column d
+      }
+      if (const float det = glm::determinant(j); !(det > 0.05f && det < 20.0f)) return false;
+      jacobian = j;
+      return true;
+    };
     while (glm::length(residual) > options.tolerance_m && iterations < options.max_refine_iterations) {
-      q -= residual;
-      if (!evaluate_node(node, q, true, candidate)) break;
-      const Vec3 r = prep.site.of(candidate) - g;
       ++iterations;
-      if (glm::length(r) >= glm::length(residual)) break;  // no progress: keep the best
-      std::swap(frame, candidate);
-      residual = r;
+      const Vec3 full_step = -(glm::inverse(jacobian) * residual);
+      bool improved = false;
+      for (float scale = 1.0f; scale >= 0.125f && !improved; scale *= 0.5f) {
+        const Vec3 dq = scale * full_step;
+        if (!evaluate_node(node, q + dq, true, candidate)) continue;
+        const Vec3 r = prep.site.of(candidate) - g;
+        if (!(glm::length(r) < glm::length(residual))) continue;
+        const glm::mat3 updated = jacobian + glm::outerProduct((r - residual) - jacobian * dq, dq) / glm::dot(dq, dq);
+        if (const float det = glm::determinant(updated); det > 0.2f && det < 5.0f) jacobian = updated;
+        q += dq;
+        residual = r;
+        std::swap(frame, candidate);
+        improved = true;
+      }
+      if (!improved) {
+        if (differenced || !difference_jacobian()) break;  // no progress: keep the best
+        differenced = true;
+        --iterations;  // retry this iteration with the differenced Jacobian
+      }
     }
     report.node_residual_m[node] = glm::length(residual);
     report.node_iterations[node] = iterations;
@@ -447,6 +487,19 @@ class Cloud {
     return true;
   }
 
+  // Shape quality in (0, 1]: 1 for a regular tetrahedron, -> 0 for slivers
+  // (6 sqrt 2 volume / rms edge^3).
+  float quality(const Simplex& s) const {
+    std::array<Vec3, 4> p{};
+    for (int i = 0; i < 4; ++i) p[i] = prep_.sites[s.vertex[i]];
+    const float volume = std::fabs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0f;
+    float edges = 0.0f;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) edges += glm::dot(p[i] - p[j], p[i] - p[j]);
+    const float rms = std::sqrt(edges / 6.0f);
+    return rms > 0.0f ? std::min(1.0f, 6.0f * std::sqrt(2.0f) * volume / (rms * rms * rms)) : 0.0f;
+  }
+
   // Iterative search for the bounding tetrahedron (see header).
   std::optional<Simplex> find(const Vec3& g) const {
     const std::size_t n = prep_.sites.size();
@@ -465,14 +518,25 @@ class Cloud {
         for (std::size_t b = a + 1; b < count; ++b)
           for (std::size_t c = b + 1; c < count; ++c)
             for (std::size_t d = c + 1; d < count; ++d) {
-              const float score = distance[order[a]] + distance[order[b]] + distance[order[c]] + distance[order[d]];
-              if (score >= best_score) continue;
+              const float reach = distance[order[a]] + distance[order[b]] + distance[order[c]] + distance[order[d]];
+              if (reach >= best_score) continue;  // quality <= 1 only raises the score
               const Simplex s{{order[a], order[b], order[c], order[d]}};
+              const float score = reach / std::max(quality(s), 1e-4f);
+              if (score >= best_score) continue;
               if (!weights(s, g, w)) continue;
               if (w[0] < -1e-6 || w[1] < -1e-6 || w[2] < -1e-6 || w[3] < -1e-6) continue;
               best = s, best_score = score;
             }
-      if (best) return best;
+      if (best) {
+        // Heaviest vertices first: the chain's partial sums (w0 + w1, ...) then
+        // stay far from 0, so the chain is well conditioned near g too.
+        weights(*best, g, w);
+        std::array<int, 4> idx{0, 1, 2, 3};
+        std::sort(idx.begin(), idx.end(), [&](int a, int b) { return w[a] > w[b]; });
+        Simplex ordered;
+        for (int i = 0; i < 4; ++i) ordered.vertex[i] = best->vertex[idx[i]];
+        return ordered;
+      }
       if (count == n) break;
     }
     return std::nullopt;
@@ -483,7 +547,7 @@ class Cloud {
     std::array<double, 4> w{};
     if (!weights(s, q, w)) return false;
     for (double v : w)
-      if (!extrapolate ? v < -1e-6 : v < -kMaxExtrapolation) return false;
+      if (!extrapolate ? v < -1e-6 : v < -kMaxCloudExtrapolation) return false;
     const Frame& a = prep_.frames[s.vertex[0]];
     const Frame& b = prep_.frames[s.vertex[1]];
     const Frame& c = prep_.frames[s.vertex[2]];
@@ -609,11 +673,8 @@ std::optional<ReachBuild> build_reach_grid_from_cloud(const ReachExamples& examp
       if (!simplex) return false;
       simplices[node] = *simplex;
     }
-    if (cloud.blend_at(simplices[node], q, extrapolate, out)) return true;
-    // The corrected point left the tetrahedron: search again around it.
-    const auto simplex = cloud.find(q);
-    if (!simplex) return false;
-    simplices[node] = *simplex;
+    // Refinement keeps the node's tetrahedron (a smooth map of q, even a little
+    // outside it); switching tetrahedra would make the map jump.
     return cloud.blend_at(simplices[node], q, extrapolate, out);
   };
   return assemble(*prepared, examples, options, *grid, evaluate, error);

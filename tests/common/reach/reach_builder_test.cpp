@@ -195,7 +195,7 @@ TEST(ReachBuilder, UnstructuredCloudGivesTheSameAccuracyClass) {
   EXPECT_LE(a.cell_centre_p95_m, 0.010f);
   EXPECT_LE(a.cell_centre_p95_m, 2.0f * reference.cell_centre_p95_m);
   EXPECT_LE(test::quantile(build->report.node_residual_m, 0.95), 1e-5f);
-  EXPECT_LE(build->report.max_residual_m, 0.010f);
+  EXPECT_LE(build->report.max_residual_m, 1e-4f);
   // Same actor, same poses: the two grids agree closely node by node.
   std::string space_error;
   const auto space = ReachSpace::Create(motion::tracker_figure(), build->grid, &space_error);

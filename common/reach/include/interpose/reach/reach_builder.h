@@ -17,7 +17,9 @@
 //  3. Across planes: the plane results at the same (X, Y) are interpolated in z.
 //  4. Node refinement: the three stages fix one coordinate each, so the other
 //     two drift a little (lines are not straight). For each node g the builder
-//     iterates q <- q - (site(V(q)) - g), where V is stages 1-3 evaluated at q,
+//     runs Newton steps q <- q - J^-1 (site(V(q)) - g), where V is stages 1-3
+//     evaluated at q and J starts as the identity (Broyden updates, step
+//     halving, one finite-difference Jacobian when a step fails to improve),
 //     until |site - g| <= tolerance_m or max_refine_iterations, V including
 //     the limb-length conversion when exact_limb_lengths is set. The residual
 //     of every node is reported. (Iteration lives here so run time is direct.)
@@ -32,13 +34,17 @@
 // examples): for each node g, an iterative search for bounding examples: among
 // the K site-nearest examples (K = 8, then 16, then 32, then all, until found)
 // look for the tetrahedron of 4 examples that contains g (barycentric weights
-// all >= 0) with the smallest summed distance to g. Its poses are blended by a
+// all >= 0) with the smallest summed distance to g divided by its shape
+// quality (1 regular, -> 0 for slivers: flat tetrahedra from one captured
+// plane would make the blend ill-conditioned). Its poses are blended by a
 // chain of pairwise interpolations, a-b, then with c, then with d, with
-// coefficients from the barycentric weights (so positions are exactly the
-// barycentric combination and orientations are slerped). The same node
-// refinement as step 4 follows (barycentric weights of the corrected point in
-// the same tetrahedron; searched again around the corrected point if it
-// leaves the tetrahedron by more than half its extent).
+// coefficients from the barycentric weights, heaviest vertices first (so
+// positions are exactly the barycentric combination, orientations are
+// slerped, and the chain's partial sums stay away from 0). The same node
+// refinement as step 4 follows, with barycentric weights of the corrected
+// point in the same tetrahedron (extrapolating down to weight -1; switching
+// tetrahedra would make the refined map jump). A few nodes can stop above
+// tolerance; their residuals are in the report.
 //
 // Bad input is rejected (nullopt, *error names the example, line, plane or
 // node): no skeleton, site not on the skeleton, an example with a different
