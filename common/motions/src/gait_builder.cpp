@@ -203,6 +203,57 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   return result;
 }
 
+std::optional<GaitMeasures> measure_gait(const motion::Skeleton& skeleton, const Clip& clip,
+                                         const CycleOptions& options, std::string* error) {
+  Cut cut;
+  if (!find_cut(skeleton, clip, options, &cut, error)) return std::nullopt;
+  const auto left = find_body_point(skeleton, options.left_foot, error);
+  const auto right = find_body_point(skeleton, options.right_foot, error);
+  GaitMeasures m;
+  const Vec3 start = clip.frame(0).position(0);
+  const Vec3 end = clip.frame(clip.frame_count() - 1).position(0);
+  m.speed_m_s = std::hypot(end.x - start.x, end.z - start.z) / clip.duration();
+  // Walking direction: the root's overall horizontal travel.
+  const double dx = (end.x - start.x), dz = (end.z - start.z);
+  const double norm = std::hypot(dx, dz);
+  std::vector<std::pair<double, double>> prints;  // (distance along the walk, height)
+  motion::Pose pose(clip.segment_count);
+  for (const auto& [times, foot] : {std::pair{&cut.left, *left}, std::pair{&cut.right, *right}})
+    for (double t : *times) {
+      sample_clip(clip, t + 0.5 / clip.frame_rate_hz, pose.view());  // just after landing: planted
+      const Vec3 p = point_at(pose, foot);
+      prints.push_back({((p.x - start.x) * dx + (p.z - start.z) * dz) / norm, p.y});
+    }
+  m.footprints = prints.size();
+  if (prints.size() >= 2) {
+    double mx = 0, my = 0;
+    for (auto [x, y] : prints) mx += x, my += y;
+    mx /= prints.size(), my /= prints.size();
+    double sxy = 0, sxx = 0;
+    for (auto [x, y] : prints) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
+    if (sxx > 0.0) m.slope_deg = std::atan(sxy / sxx) * 180.0 / 3.14159265358979323846;
+  }
+  // Heading of the root's velocity over the first and the last left-foot cycle.
+  auto heading = [&](double t0, double t1) {
+    motion::Pose a(clip.segment_count), b(clip.segment_count);
+    sample_clip(clip, t0, a.view());
+    sample_clip(clip, t1, b.view());
+    const Vec3 d = b.position(0) - a.position(0);
+    return std::atan2(static_cast<double>(d.x), static_cast<double>(d.z));
+  };
+  const std::size_t n = cut.left.size();
+  if (n >= 3) {
+    const double first = heading(cut.left[0], cut.left[1]);
+    const double last = heading(cut.left[n - 2], cut.left[n - 1]);
+    double turn = last - first;
+    while (turn > 3.14159265358979323846) turn -= 2.0 * 3.14159265358979323846;
+    while (turn < -3.14159265358979323846) turn += 2.0 * 3.14159265358979323846;
+    const double elapsed = 0.5 * (cut.left[n - 1] + cut.left[n - 2]) - 0.5 * (cut.left[1] + cut.left[0]);
+    m.turn_rate_deg_s = turn * 180.0 / 3.14159265358979323846 / elapsed;
+  }
+  return m;
+}
+
 std::optional<motion::MotionGrid> build_gait_grid(const motion::Skeleton& skeleton,
                                                   std::span<const GaitExample> examples,
                                                   const GaitGridOptions& options, GaitGridReport* report,

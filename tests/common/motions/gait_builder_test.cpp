@@ -230,3 +230,47 @@ TEST(GaitGrid, EveryBuildFailureNamesItsCause) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(MeasureGait, RecoversTheWalkersSlopeSpeedAndNoTurn) {
+  using namespace interpose;
+  for (double slope : motions::kWalkerSlopesDeg) {
+    const motions::Clip take = motions::synthesize_walk({slope, 4.0, 60.0, 3});
+    std::string error;
+    const auto m = motions::measure_gait(motion::tracker_figure(), take, {}, &error);
+    ASSERT_TRUE(m) << error;
+    const auto gait = motions::walker_gait(slope);
+    EXPECT_NEAR(m->slope_deg, slope, 0.2) << slope;
+    EXPECT_NEAR(m->speed_m_s, 2.0 * gait.step_length_m / gait.cycle_seconds, 0.02) << slope;
+    EXPECT_NEAR(m->turn_rate_deg_s, 0.0, 0.5) << slope;
+    EXPECT_GE(m->footprints, 6u);
+  }
+}
+
+TEST(MeasureGait, MeasuresATurnFromTheHeading) {
+  using namespace interpose;
+  // Rotate a straight take progressively about y (a constant turn of 10 deg/s).
+  const motions::Clip straight = motions::synthesize_walk({0.0, 4.0, 60.0, 3});
+  motions::Clip turning = straight;
+  const float rate = 10.0f * 3.14159265f / 180.0f;
+  motion::Vec3 position(0.0f);
+  for (std::size_t f = 0; f < turning.frame_count(); ++f) {
+    const float heading = rate * static_cast<float>(f / 60.0);
+    const motion::Quat turn = glm::angleAxis(heading, motion::Vec3(0, 1, 0));
+    // Integrate the straight take's root velocity along the turned heading.
+    if (f > 0) position += turn * (straight.frame(f).position(0) - straight.frame(f - 1).position(0));
+    const motion::PoseView pose = turning.frame(f);
+    const motion::Vec3 root = straight.frame(f).position(0);
+    for (std::size_t s = 0; s < 6; ++s) {
+      pose.set_position(s, position + turn * (straight.frame(f).position(s) - root));
+      pose.set_orientation(s, turn * straight.frame(f).orientation(s));
+    }
+  }
+  std::string error;
+  const auto m = motions::measure_gait(motion::tracker_figure(), turning, {}, &error);
+  ASSERT_TRUE(m) << error;
+  EXPECT_NEAR(m->turn_rate_deg_s, 10.0, 1.5);
+}
+
+}  // namespace

@@ -100,6 +100,23 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
 // The touchdown times of one foot point (seconds), as cut_cycle finds them.
 std::vector<double> touchdown_times(const Clip& clip, const BodyPoint& foot, double speed_threshold);
 
+// What a walking take's parameter could be, measured from its trajectories
+// (for real capture, whose clips carry no slope / speed label):
+//  - speed: mean horizontal root speed over the take;
+//  - slope: rise over run of the footprints (the foot points' positions at
+//    their touchdowns), fitted by least squares along the walking direction;
+//  - turn rate: change of the walking direction (the root's horizontal
+//    velocity heading) between the first and last cycle, per second
+//    (positive = turning left, towards +x when facing +z).
+struct GaitMeasures {
+  double speed_m_s = 0.0;
+  double slope_deg = 0.0;
+  double turn_rate_deg_s = 0.0;
+  std::size_t footprints = 0;
+};
+std::optional<GaitMeasures> measure_gait(const motion::Skeleton& skeleton, const Clip& clip,
+                                         const CycleOptions& options, std::string* error);
+
 struct GaitExample {
   const Clip* clip = nullptr;
   float parameter = 0.0f;  // e.g. slope in degrees; values may be irregular but must be distinct
