@@ -208,9 +208,16 @@ int run_info(const std::vector<std::string>& args) {
             << "translation   " << interpose::bvh::translation_rule_name(clip.translation) << " ("
             << clip.translation_joints_matching << " of " << clip.translation_joints_tested
             << " non-root joints with position channels match OFFSET at frame 0)\n";
-  const auto jumps = interpose::bvh::find_position_jumps(clip.poses, clip.frame_time);
-  std::cout << "root jumps    " << jumps.size() << "\n";
-  for (const auto& j : jumps) std::cout << "  frame " << j.frame - 1 << " -> " << j.frame << ": " << j.distance << " m\n";
+  for (std::size_t segment : {std::size_t{0}, interpose::bvh::body_root(clip.skeleton)}) {
+    interpose::bvh::JumpOptions jump_options;
+    jump_options.segment = segment;
+    const auto jumps = interpose::bvh::find_position_jumps(clip.poses, clip.frame_time, jump_options);
+    std::cout << (segment == 0 ? "root jumps    " : "body jumps    ") << jumps.size() << " ('"
+              << clip.skeleton.segment(segment).name << "')\n";
+    for (const auto& j : jumps)
+      std::cout << "  frame " << j.frame - 1 << " -> " << j.frame << ": " << j.distance << " m\n";
+    if (segment == interpose::bvh::body_root(clip.skeleton)) break;
+  }
   return 0;
 }
 

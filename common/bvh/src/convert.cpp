@@ -164,6 +164,19 @@ float figure_extent(const RawClip& raw, TranslationRule rule) {
 
 }  // namespace
 
+std::size_t body_root(const motion::Skeleton& skeleton) {
+  const std::size_t n = skeleton.segment_count();
+  std::vector<std::size_t> children(n, 0);
+  for (std::size_t i = 1; i < n; ++i) ++children[static_cast<std::size_t>(skeleton.segment(i).parent)];
+  std::size_t body = 0;
+  while (children[body] == 1) {
+    std::size_t child = body + 1;
+    while (skeleton.segment(child).parent != static_cast<int>(body)) ++child;
+    body = child;
+  }
+  return children[body] == 0 ? 0 : body;
+}
+
 std::optional<Clip> convert(const RawClip& raw, const ConvertOptions& options, std::string* error) {
   auto fail = [&](std::string why) -> std::optional<Clip> {
     if (error) *error = raw.source + ": " + std::move(why);

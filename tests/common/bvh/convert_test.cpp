@@ -145,6 +145,13 @@ TEST(BvhConvert, SkeletonMirrorsTheHierarchy) {
   for (const motion::Pose& p : clip.poses) EXPECT_EQ(motion::validate_pose(p), nullptr);
 }
 
+TEST(BvhConvert, BodyRootSkipsSingleChildPlaceholders) {
+  // Root -> Hips -> {Spine, Thigh}: the body starts at Hips.
+  EXPECT_EQ(body_root(convert_or_die(parse_or_die(kAbsoluteStyle)).skeleton), 1u);
+  // An unbranched chain: segment 0.
+  EXPECT_EQ(body_root(convert_or_die(parse_or_die(two_joint("Zrotation Xrotation", "0 0"))).skeleton), 0u);
+}
+
 TEST(BvhConvert, UnitsGuessAndOverride) {
   EXPECT_EQ(guess_length_unit(1.75f), LengthUnit::kMetre);
   EXPECT_EQ(guess_length_unit(172.0f), LengthUnit::kCentimetre);

@@ -256,7 +256,16 @@ TEST(BvhRealData, RootJumpsOfTheIcloneClips) {
   for (const ManifestRow& row : read_manifest(dir)) {
     SCOPED_TRACE(row.file);
     const Clip clip = import(dir / row.file);
-    const auto jumps = find_position_jumps(clip.poses, clip.frame_time);
+    // The body root: Hips for Bandai (its joint_Root stays at the origin), CC_Base_Hip for iClone.
+    const std::size_t body = body_root(clip.skeleton);
+    const std::string expected_body = row.file.rfind("bandai", 0) == 0  ? "Hips"
+                                      : row.file.find("iclone") != std::string::npos ? "CC_Base_Hip"
+                                      : row.file.rfind("cmu_074", 0) == 0 ? "hip"
+                                                                          : "Hips";
+    EXPECT_EQ(clip.skeleton.segment(body).name, expected_body);
+    JumpOptions options;
+    options.segment = body;
+    const auto jumps = find_position_jumps(clip.poses, clip.frame_time, options);
     const auto it = jumping.find(row.file);
     if (it == jumping.end()) {
       EXPECT_TRUE(jumps.empty()) << jumps.size() << " jumps, first at frame " << jumps[0].frame;

@@ -92,6 +92,12 @@ std::vector<motion::Vec3> rest_positions(const RawClip& raw);
 // the skeleton rejects; a clip from parse() always converts.
 std::optional<Clip> convert(const RawClip& raw, const ConvertOptions& options, std::string* error);
 
+// The body's root: the first segment, from segment 0 down, with more than one
+// child (segment 0 when none branches). Bandai's joint_Root and iClone's
+// RL_BoneRoot are single-child placeholders above the hips; this is the
+// segment whose trajectory is the figure's progression (Hips, CC_Base_Hip).
+std::size_t body_root(const motion::Skeleton& skeleton);
+
 // Local rotation of joint `joint` at frame f (the composed rotation channels).
 motion::Quat local_rotation(const RawClip& raw, std::size_t f, std::size_t joint);
 
