@@ -17,7 +17,8 @@ JobStatus GaitStepJob::Validate() const {
   if (output.data == nullptr) return JobStatus::Fail("GaitStepJob: output pose data is null");
   if (output.segment_count != window->segment_count)
     return JobStatus::Fail("GaitStepJob: output segment count differs from the window's");
-  return JobStatus::Ok();
+  // The remaining output checks (overlap with the grid's storage) are the frame job's.
+  return MotionPhaseJob{window, 0.0, output}.Validate();
 }
 
 JobStatus GaitStepJob::Run() const {

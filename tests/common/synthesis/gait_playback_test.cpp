@@ -109,6 +109,9 @@ TEST(GaitStepJob, EveryValidateFailureLeavesTheStateUnchanged) {
   EXPECT_FALSE((GaitStepJob{&w, 0.1, nullptr, out.view()}.Run()));
   EXPECT_FALSE((GaitStepJob{&w, 0.1, &state, {nullptr, 6}}.Run()));
   EXPECT_FALSE((GaitStepJob{&w, 0.1, &state, wrong.view()}.Run()));
+  float* grid_storage = const_cast<float*>(db.grids()[0].poses.data());
+  EXPECT_FALSE((GaitStepJob{&w, 0.1, &state, {grid_storage, 6}}.Validate()));
+  EXPECT_FALSE((GaitStepJob{&w, 0.1, &state, {grid_storage, 6}}.Run()));
   EXPECT_EQ(state.phase, good.phase);
   GaitState bad_phase{1.0, motion::Vec3(0.0f), 0};
   EXPECT_FALSE((GaitStepJob{&w, 0.1, &bad_phase, out.view()}.Run()));

@@ -38,8 +38,8 @@ struct GaitStepJob {
 
   // Fails on: null or invalid window, a grid that is not a cycle, dt not
   // finite or negative, null state, state phase outside [0, 1) or root offset
-  // not finite, null output or wrong segment count. On failure the state is
-  // unchanged.
+  // not finite, null output, wrong segment count, or output overlapping the
+  // grid's pose storage. On failure the state is unchanged.
   JobStatus Validate() const;
   // Advances the state, then writes the pose at the new phase.
   JobStatus Run() const;
