@@ -11,7 +11,7 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   interpose::client::LoadOptions o;
-  long warmup_ms = o.warmup.count(), duration_ms = o.duration.count(), drain_ms = o.drain.count();
+  long warmup_ms = o.warmup.count(), duration_ms = o.duration.count(), drain_ms = o.drain.count(), poll_ms = 0;
   std::string cache_dir, log_level = "warn";
   po::options_description options("interpose-bots options");
   options.add_options()("help,h", "show this help")
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
       ("warmup-ms", po::value(&warmup_ms)->default_value(warmup_ms), "sending before the window")
       ("duration-ms", po::value(&duration_ms)->default_value(duration_ms), "measurement window")
       ("drain-ms", po::value(&drain_ms)->default_value(drain_ms), "wait for in-flight updates")
+      ("poll-ms", po::value(&poll_ms)->default_value(poll_ms), "0: react to each socket event; >0: poll every N ms (batched reads)")
       ("cache-dir", po::value(&cache_dir), "database cache (default: a fresh temp dir, cold start)")
       ("json", "print the report as JSON")
       ("log-level", po::value(&log_level)->default_value(log_level), "spdlog level");
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   o.duration = std::chrono::milliseconds(duration_ms);
   o.drain = std::chrono::milliseconds(drain_ms);
   o.cache_dir = cache_dir;
+  o.poll_interval = std::chrono::milliseconds(poll_ms);
   const auto report = interpose::client::run_load(o);
   std::cout << (vm.count("json") ? report.to_json() : report.to_text());
   return report.errors == 0 && report.lost == 0 && report.joined == report.bots ? 0 : 1;

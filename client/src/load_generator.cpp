@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <boost/asio/steady_timer.hpp>
 #include <spdlog/spdlog.h>
@@ -19,7 +20,6 @@ namespace interpose::client {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::size_t kRing = 8192;  // in-flight send times per bot
 
 double ms_since(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
@@ -35,7 +35,7 @@ std::size_t frame_size(const pb::ParameterUpdate& update) {
 struct Bot {
   std::unique_ptr<Client> client;
   std::unique_ptr<boost::asio::steady_timer> timer;
-  std::vector<Clock::time_point> send_times = std::vector<Clock::time_point>(kRing);
+  std::vector<Clock::time_point> send_times;  // ring of in-flight send times
   std::uint64_t sent = 0;
   Clock::time_point started{};
   double first_pose_ms = -1;
@@ -64,7 +64,13 @@ LoadReport run_load(const LoadOptions& options) {
   const std::uint32_t n = std::max<std::uint32_t>(1, options.bots);
   std::vector<Bot> bots(n);
   std::vector<std::uint32_t> bot_of_avatar;  // by avatar id (server ids are small and dense); n = none
-  std::vector<std::uint32_t> received(static_cast<std::size_t>(n) * n, 0);  // [receiver * n + sender]
+  // [sender * n + receiver]: one update reaches every receiver at about the
+  // same time, so its counters are adjacent in memory.
+  std::vector<std::uint32_t> received(static_cast<std::size_t>(n) * n, 0);
+  // Ring of send times per bot: ~10 s of updates in flight (power of two).
+  std::size_t ring = 16;
+  while (static_cast<double>(ring) < options.rate_hz * 10.0 + 16.0) ring *= 2;
+  const std::size_t ring_mask = ring - 1;
   std::vector<float> latencies_ms;
   const double expected_guess = options.rate_hz * static_cast<double>(n) * static_cast<double>(n - 1) *
                                 std::chrono::duration<double>(options.duration).count();
@@ -89,6 +95,7 @@ LoadReport run_load(const LoadOptions& options) {
   auto start_bot = [&](std::uint32_t i) {
     Bot& bot = bots[i];
     bot.rng.seed(1234 + i);
+    bot.send_times.resize(ring);
     ClientOptions co;
     co.host = options.host;
     co.port = options.port;
@@ -103,12 +110,16 @@ LoadReport run_load(const LoadOptions& options) {
       const auto now = Clock::now();
       if (update.avatar() >= bot_of_avatar.size() || bot_of_avatar[update.avatar()] == n) return;
       const std::uint32_t s = bot_of_avatar[update.avatar()];
-      const std::uint32_t k = received[static_cast<std::size_t>(i) * n + s]++;
+      const std::uint32_t k = received[static_cast<std::size_t>(s) * n + i]++;
       if (k >= bots[s].sent) {
         ++anomalies;
         return;
       }
-      const Clock::time_point sent_at = bots[s].send_times[k % kRing];
+      if (bots[s].sent - k > ring) {  // older than the ring: cannot be timed
+        ++anomalies;
+        return;
+      }
+      const Clock::time_point sent_at = bots[s].send_times[k & ring_mask];
       if (sent_at >= window_start && sent_at < window_end) {
         ++deliveries;
         latencies_ms.push_back(static_cast<float>(ms_since(sent_at, now)));
@@ -142,7 +153,14 @@ LoadReport run_load(const LoadOptions& options) {
   auto run_until = [&](auto pred, Clock::time_point deadline) {
     while (!pred() && Clock::now() < deadline) {
       io.restart();
-      io.run_for(std::chrono::milliseconds(1));
+      if (options.poll_interval.count() > 0) {
+        // Bounded: poll() alone keeps running while traffic keeps arriving.
+        for (int k = 0; k < 100000 && io.poll_one() > 0; ++k) {
+        }
+        std::this_thread::sleep_for(options.poll_interval);
+      } else {
+        io.run_for(std::chrono::milliseconds(1));
+      }
     }
     return pred();
   };
@@ -194,7 +212,7 @@ LoadReport run_load(const LoadOptions& options) {
       if (b.client->joined()) {
         std::string error;
         const auto now = Clock::now();
-        b.send_times[b.sent % kRing] = now;
+        b.send_times[b.sent & ring_mask] = now;
         if (b.client->send_update(make_update(b), &error)) {
           ++b.sent;
           if (now >= window_start && now < window_end) ++window_sent;

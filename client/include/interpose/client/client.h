@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <map>
+#include <unordered_map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,7 +105,7 @@ class Client {
   void set_synthesis_handler(pb::ParameterUpdate::KindCase kind, Synthesizer::Handler handler);
 
   // Every avatar of the room, this client's own included.
-  const std::map<std::uint32_t, AvatarReplica>& room() const { return room_; }
+  const std::unordered_map<std::uint32_t, AvatarReplica>& room() const { return room_; }
 
   // Sends a parameter change (requires joined()). start_ms 0 becomes the
   // estimated server now + start_lead_ms, so this client and every other
@@ -174,7 +174,7 @@ class Client {
   std::vector<std::pair<pb::ParameterUpdate::KindCase, Synthesizer::Handler>> extra_handlers_;
 
   std::uint32_t avatar_ = 0;
-  std::map<std::uint32_t, AvatarReplica> room_;
+  std::unordered_map<std::uint32_t, AvatarReplica> room_;
   std::optional<pb::ParameterUpdate> own_update_;  // re-sent after a reconnect
   ClockSync clock_;
   std::uint32_t pings_sent_ = 0;

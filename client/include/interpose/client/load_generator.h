@@ -34,6 +34,10 @@ struct LoadOptions {
   std::string kind = "reach";       // reach | wave
   double pose_stream_hz = 20.0;
   std::chrono::milliseconds connect_timeout{30000};
+  // 0: react to every socket event at once. > 0: poll the sockets every this
+  // many ms, so that each read takes several updates (fewer syscalls per
+  // update, up to this much added latency, which the report includes).
+  std::chrono::milliseconds poll_interval{0};
 };
 
 struct LoadReport {
