@@ -1,13 +1,12 @@
-// `interpose synth walk --slope DEG [--slope-end DEG] [--seconds S] [--fps F] --csv FILE`:
+// `interpose synth walk --slope DEG [--slope-end DEG] [--seconds S] [--fps F] [--csv FILE] [--bvh FILE]`:
 // builds the built-in gait grid (synthetic walker at five slopes, cut,
 // loop-blended, gridded: interpose/motions/synthetic_walker.h) and plays it
 // with the run-time gait player (interpose/synthesis/gait_playback.h) at the
 // given slope, or sweeping linearly from --slope to --slope-end, writing the
-// world position of every segment origin and every site per frame as CSV.
-//
-// BVH seam: the frames are produced into a motions::Clip (`played`); a BVH
-// writer (the bvh module) can export that clip directly with a --bvh option
-// once it exists.
+// world position of every segment origin and every site per frame as CSV,
+// and/or the motion as BVH (bvh/export.h, metres, ZXY) for Blender or any
+// BVH viewer.
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include <stdexcept>
 
 #include "command.h"
+#include "interpose/bvh/export.h"
 #include "interpose/motion/tracker_figure.h"
 #include "interpose/motions/synthetic_walker.h"
 #include "interpose/synthesis/gait_playback.h"
@@ -51,13 +51,14 @@ void write_csv(const motions::Clip& clip, const motion::Skeleton& skeleton, cons
 int run_synth_walk(const std::vector<std::string>& args) {
   po::options_description options("interpose synth walk");
   double slope = 0.0, seconds = 4.0, fps = 60.0;
-  std::string csv;
+  std::string csv, bvh;
   options.add_options()("help,h", "this help")
       ("slope", po::value<double>(&slope)->required(), "slope in degrees (grid: -15 .. 15, clamped outside)")
       ("slope-end", po::value<double>(), "sweep the slope linearly from --slope to this value over the take")
       ("seconds", po::value<double>(&seconds)->default_value(4.0), "length of the output, seconds (> 0)")
       ("fps", po::value<double>(&fps)->default_value(60.0), "output frame rate, Hz (> 0)")
-      ("csv", po::value<std::string>(&csv)->required(), "output CSV of world joint positions");
+      ("csv", po::value<std::string>(&csv), "output CSV of world joint positions")
+      ("bvh", po::value<std::string>(&bvh), "output BVH of the motion (metres)");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(options).run(), vm);
   if (vm.count("help")) {
@@ -65,6 +66,7 @@ int run_synth_walk(const std::vector<std::string>& args) {
     return 0;
   }
   po::notify(vm);
+  if (csv.empty() && bvh.empty()) throw std::invalid_argument("give --csv FILE and/or --bvh FILE");
   const double slope_end = vm.count("slope-end") ? vm["slope-end"].as<double>() : slope;
   if (!std::isfinite(slope) || !std::isfinite(slope_end)) throw std::invalid_argument("--slope must be finite");
   if (!(seconds > 0.0) || !std::isfinite(seconds)) throw std::invalid_argument("--seconds must be finite and > 0");
@@ -93,18 +95,32 @@ int run_synth_walk(const std::vector<std::string>& args) {
     slopes.push_back(s);
     phases.push_back(state.phase);
   }
-  std::ofstream out(csv);
-  if (!out) throw std::runtime_error("cannot write '" + csv + "'");
-  write_csv(played, database->skeleton(), slopes, phases, out);
-  if (!out) throw std::runtime_error("error writing '" + csv + "'");
+  if (!csv.empty()) {
+    std::ofstream out(csv);
+    if (!out) throw std::runtime_error("cannot write '" + csv + "'");
+    write_csv(played, database->skeleton(), slopes, phases, out);
+    if (!out) throw std::runtime_error("error writing '" + csv + "'");
+  }
+  if (!bvh.empty()) {
+    std::vector<motion::Pose> poses;
+    for (std::size_t f = 0; f < played.frame_count(); ++f) {
+      motion::Pose pose(played.segment_count);
+      std::copy(played.frame(f).data, played.frame(f).data + played.floats_per_pose(), pose.view().data);
+      poses.push_back(std::move(pose));
+    }
+    if (!bvh::save_bvh(bvh, database->skeleton(), poses, 1.0 / fps, {}, &error)) throw std::runtime_error(error);
+  }
   std::cout << "wrote " << frames << " frames (" << seconds << " s at " << fps << " Hz, slope " << slope;
   if (slope_end != slope) std::cout << " -> " << slope_end;
-  std::cout << " deg, cycle " << window.duration << " s, " << state.completed_cycles << " cycles) to " << csv << "\n";
+  std::cout << " deg, cycle " << window.duration << " s, " << state.completed_cycles << " cycles) to";
+  if (!csv.empty()) std::cout << " " << csv;
+  if (!bvh.empty()) std::cout << " " << bvh;
+  std::cout << "\n";
   return 0;
 }
 
 const interpose::cli::Registration reg{"synth walk",
-                                       "gait at any slope (synthetic walker grid) -> CSV of joint positions",
+                                       "gait at any slope (synthetic walker grid) -> CSV of joint positions / BVH",
                                        &run_synth_walk};
 
 }  // namespace
