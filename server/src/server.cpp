@@ -26,6 +26,7 @@ bool Server::start(std::string* error) {
   if (!listener_->open({address, state_->config().port}, error)) return false;
   port_ = listener_->port();
   listener_->run();
+  running_ = true;
   arm_stats();
   const DistributedDatabase& db = state_->database();
   spdlog::info("event=listening address={} port={} database_id={} database_bytes={} chunks={}",
@@ -35,9 +36,8 @@ bool Server::start(std::string* error) {
 }
 
 void Server::stop() {
-  if (!listener_) return;
+  if (!running_.exchange(false)) return;
   listener_->stop();
-  listener_.reset();
   stats_timer_.cancel();
   for (const auto& session : state_->sessions()) session->shutdown(pb::ERROR_SHUTTING_DOWN, "server shutting down");
 }
@@ -48,7 +48,7 @@ void Server::arm_stats() {
   if (state_->config().stats_interval.count() <= 0) return;
   stats_timer_.expires_after(state_->config().stats_interval);
   stats_timer_.async_wait([this](boost::system::error_code ec) {
-    if (ec || !listener_) return;
+    if (ec || !running_) return;
     const ServerStats s = stats();
     spdlog::info(
         "event=stats clients={} accepted={} messages_in={} messages_out={} bytes_in={} bytes_out={} "

@@ -1,6 +1,8 @@
 // Integration tests of interpose-server over real loopback sockets.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "interpose/wire/database_codec.h"
 #include "interpose/wire/digest.h"
 #include "net_test_support.h"
@@ -201,6 +203,46 @@ TEST(Server, GracefulStopTellsEveryClient) {
     ASSERT_TRUE(c->last_error());
     EXPECT_EQ(c->last_error()->code(), pb::ERROR_SHUTTING_DOWN);
   }
+}
+
+}  // namespace
+}  // namespace interpose::testing
+
+namespace interpose::testing {
+namespace {
+
+// Chunks are queued only when a session's send queue is empty, so an update
+// for a client that is downloading waits for at most the chunk in flight,
+// not for the rest of the download.
+TEST(Server, DownloadDoesNotDelayParameterTraffic) {
+  auto config = test_config();
+  config.socket_send_buffer = 4096;
+  std::string error;
+  auto big = server::DistributedDatabase::Create(server::make_demo_database(12, 8), {}, 1024, &error);
+  ASSERT_TRUE(big) << error;
+  ASSERT_GT(big->chunk_count(), 200u);
+  TestServer server(config, big);
+  RawClient sender(server.port());
+  sender.enter(big->id());
+  RawClient downloader(server.port(), 1 << 20, /*receive_buffer=*/4096);
+  const pb::Welcome welcome = downloader.handshake(big->id());  // cached: join at once ...
+  downloader.join();
+  pb::Envelope request;  // ... and download anyway
+  request.mutable_database_request()->set_id(big->id());
+  downloader.send(request);
+  // Let the download fill every buffer between server and downloader.
+  for (int spin = 0; spin < 1000 && server.server().stats().database_bytes_served < 6 * 1024; ++spin)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  sender.send(reach_update(-0.3f, 1.2f, 0.4f));
+  std::uint32_t chunks_before = 0;
+  for (;;) {
+    auto e = downloader.receive();
+    ASSERT_TRUE(e) << "neither the update nor all chunks arrived";
+    if (e->has_update()) break;
+    if (e->has_database_chunk()) ++chunks_before;
+    ASSERT_LT(chunks_before, welcome.manifest().chunk_count()) << "the update came after the whole download";
+  }
+  EXPECT_LT(chunks_before, welcome.manifest().chunk_count() / 2) << chunks_before << " chunks before the update";
 }
 
 }  // namespace

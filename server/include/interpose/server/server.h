@@ -68,6 +68,7 @@ class Server {
   std::shared_ptr<SharedState> state_;
   std::shared_ptr<Listener> listener_;
   std::uint16_t port_ = 0;
+  std::atomic<bool> running_{false};
 };
 
 }  // namespace interpose::server
