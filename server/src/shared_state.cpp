@@ -8,7 +8,10 @@
 namespace interpose::server {
 
 SharedState::SharedState(ServerConfig config, std::shared_ptr<const DistributedDatabase> database)
-    : config_(std::move(config)), database_(std::move(database)), epoch_(std::chrono::steady_clock::now()) {}
+    : config_(std::move(config)),
+      database_(std::move(database)),
+      // The clock starts at 1 s, never 0: start_ms 0 means "now" on the wire.
+      epoch_(std::chrono::steady_clock::now() - std::chrono::seconds(1)) {}
 
 std::uint64_t SharedState::now_ms() const {
   return static_cast<std::uint64_t>(

@@ -34,7 +34,7 @@ class SharedState : public std::enable_shared_from_this<SharedState> {
   const ServerConfig& config() const { return config_; }
   const DistributedDatabase& database() const { return *database_; }
   Counters& counters() { return counters_; }
-  // Server clock: steady time since construction.
+  // Server clock: steady time since construction plus 1 s (so never 0).
   std::uint64_t now_ms() const;
   std::uint64_t now_us() const;
   std::uint32_t next_avatar_id() { return next_avatar_.fetch_add(1); }

@@ -58,7 +58,8 @@ class Server {
   // (shutting down) and closes it. The io_context then runs out of work.
   void stop();
   ServerStats stats() const;
-  // The server clock (ms since the server started), as stamped in updates.
+  // The server clock (ms since the server started, plus 1000 so that it is
+  // never 0, which means "now" on the wire), as stamped in updates.
   std::uint64_t now_ms() const;
 
  private:
