@@ -19,7 +19,7 @@ using namespace interpose;
 
 int main(int argc, char** argv) {
   server::ServerConfig config;
-  std::string database_file, log_level = "info";
+  std::string database_file, export_file, log_level = "info";
   long handshake_ms = config.handshake_timeout.count(), idle_ms = config.idle_timeout.count(),
        heartbeat_ms = config.heartbeat_interval.count(), stats_ms = config.stats_interval.count();
   po::options_description options("interpose-server options");
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       ("port", po::value(&config.port)->default_value(7450), "listen port (0: ephemeral)")
       ("threads", po::value(&config.threads)->default_value(config.threads), "io threads")
       ("database", po::value(&database_file), "serialized database file (default: the built-in demo database)")
+      ("export-database", po::value(&export_file), "write the database that would be served to FILE and exit")
       ("max-clients", po::value(&config.max_clients)->default_value(config.max_clients), "connection limit")
       ("max-frame-bytes", po::value(&config.max_frame_bytes)->default_value(config.max_frame_bytes), "largest incoming frame")
       ("handshake-timeout-ms", po::value(&handshake_ms)->default_value(handshake_ms), "connect -> Hello")
@@ -79,6 +80,17 @@ int main(int argc, char** argv) {
   if (!database) {
     spdlog::error("event=database_error error=\"{}\"", error);
     return 1;
+  }
+
+  if (!export_file.empty()) {
+    std::ofstream out(export_file, std::ios::binary | std::ios::trunc);
+    out.write(database->bytes().data(), static_cast<std::streamsize>(database->bytes().size()));
+    if (!out) {
+      spdlog::error("event=export_error file={}", export_file);
+      return 1;
+    }
+    spdlog::info("event=exported file={} bytes={}", export_file, database->bytes().size());
+    return 0;
   }
 
   boost::asio::io_context io(static_cast<int>(config.threads));
