@@ -8,7 +8,7 @@ target_link_libraries(interpose PRIVATE interpose::motion Boost::program_options
 # Deferred to the end of the top-level directory: common/ modules sorting after
 # cli/ (reach, synthesis, ...) do not exist yet when this file is processed.
 function(interpose_cli_link_modules)
-  foreach(_lib interpose::reach interpose::reach_builder interpose::bvh interpose::motions interpose::synthesis interpose::writing interpose::catalog)
+  foreach(_lib interpose::reach interpose::reach_builder interpose::bvh interpose::motions interpose::synthesis interpose::writing interpose::catalog interpose::capture interpose::actions interpose::actions_builder)
     if(TARGET ${_lib})
       target_link_libraries(interpose PRIVATE ${_lib})
     endif()

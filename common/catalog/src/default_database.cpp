@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 
+#include "interpose/actions/reach_motion_builder.h"
 #include "interpose/motion/tracker_figure.h"
 #include "interpose/motions/synthetic_walker.h"
 
@@ -35,6 +36,13 @@ std::optional<motion::Database> build_default_database(DefaultDatabaseReport* re
   }
   grids.push_back(*walk);
   grids.back().name = kWalkGrid;
+  try {
+    grids.push_back(actions::build_default_reach_motion_grid());
+    grids.back().name = kReachMotionGrid;
+  } catch (const std::exception& e) {
+    if (error) *error = std::string("default database: reach motion: ") + e.what();
+    return std::nullopt;
+  }
 
   auto database = motion::Database::Create(motion::tracker_figure(), std::move(grids), error);
   local.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -74,5 +74,24 @@ TEST(DefaultDatabase, ReachGridPlacesTheHandOnATargetInside) {
   EXPECT_TRUE(testing::VecNear(space->site_position(pose), target, 0.010f));
 }
 
+TEST(DefaultDatabase, HoldsTheReachMotionGridAndKeepsTheOtherGrids) {
+  const motion::Database& db = default_db();
+  const motion::MotionGrid* motion_grid = db.find_grid(kReachMotionGrid);
+  ASSERT_NE(motion_grid, nullptr);
+  EXPECT_EQ(motion_grid->kind, motion::MotionKind::kFinite);
+  EXPECT_EQ(motion_grid->grid.dimensions(), 3u);
+  EXPECT_EQ(motion_grid->grid.node_count(), 18u);  // two planes of nine goals (paper Fig. 5a)
+  EXPECT_EQ(motion_grid->parameter_site, "right_hand");
+  EXPECT_EQ(motion_grid->key_times.size(), 18u);
+  EXPECT_EQ(motion_grid->durations.size(), 18u);
+  EXPECT_GT(motion_grid->sample_count, 2u);
+  // The earlier grids come first, unchanged in order.
+  ASSERT_GE(db.grids().size(), 4u);
+  EXPECT_EQ(db.grids()[0].name, kReachGrid);
+  EXPECT_EQ(db.grids()[1].name, kReachExamplesGrid);
+  EXPECT_EQ(db.grids()[2].name, kWalkGrid);
+  EXPECT_EQ(db.grids()[3].name, kReachMotionGrid);
+}
+
 }  // namespace
 }  // namespace interpose::catalog

@@ -10,6 +10,9 @@
 //  - "reach_examples" the captured examples themselves, 1-D over the example
 //                     index, for the nearest-example mode
 //  - "walk"           gait cycles, 1-D over the walking slope (degrees)
+//  - "reach_motion"   whole reach motions (rest -> reach -> return), 3-D over
+//                     the right hand position at the key instant (metres),
+//                     3 x 3 x 2 goals (actions/reach_motion_builder.h)
 //
 // This is offline (builder) code: run-time code receives a motion::Database
 // and never depends on this library.
@@ -26,6 +29,7 @@ namespace interpose::catalog {
 inline constexpr const char* kReachGrid = "reach";
 inline constexpr const char* kReachExamplesGrid = "reach_examples";
 inline constexpr const char* kWalkGrid = "walk";
+inline constexpr const char* kReachMotionGrid = "reach_motion";
 
 struct DefaultDatabaseReport {
   reach::ReachBuildReport reach;
