@@ -5,11 +5,16 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <random>
 #include <sstream>
 #include <thread>
 
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <spdlog/spdlog.h>
 
@@ -34,12 +39,24 @@ std::size_t frame_size(const pb::ParameterUpdate& update) {
 
 struct Bot {
   std::unique_ptr<Client> client;
-  std::unique_ptr<boost::asio::steady_timer> timer;
-  std::vector<Clock::time_point> send_times;  // ring of in-flight send times
-  std::uint64_t sent = 0;
+  std::unique_ptr<boost::asio::steady_timer> timer, check;
+  std::size_t thread = 0;
+  // Written by the bot's thread, read by receivers on other threads.
+  std::unique_ptr<std::atomic<std::int64_t>[]> send_times;  // ring, steady-clock ns
+  std::atomic<std::uint64_t> sent{0};
+  std::atomic<std::uint32_t> avatar{0};
+  std::atomic<bool> pose_done{false};
+  std::atomic<bool> stopped{false};
   Clock::time_point started{};
-  double first_pose_ms = -1;
+  double first_pose_ms = -1;  // valid once pose_done (release/acquire)
   std::mt19937 rng;
+};
+
+// Per io thread: no sharing on the receive path.
+struct ThreadTotals {
+  std::uint64_t deliveries = 0, anomalies = 0, synthesis_failures = 0, window_sent = 0;
+  double frame_bytes = 0;
+  std::vector<float> latencies_ms;
 };
 
 double percentile(std::vector<float>& sorted, double p) {
@@ -48,12 +65,14 @@ double percentile(std::vector<float>& sorted, double p) {
   return sorted[i];
 }
 
+std::int64_t ns(Clock::time_point t) { return t.time_since_epoch().count(); }
+
 }  // namespace
 
 LoadReport run_load(const LoadOptions& options) {
+  namespace asio = boost::asio;
   LoadReport report;
   report.bots = options.bots;
-  boost::asio::io_context io(1);
   std::filesystem::path cache = options.cache_dir;
   bool remove_cache = false;
   if (cache.empty()) {
@@ -62,22 +81,31 @@ LoadReport run_load(const LoadOptions& options) {
     remove_cache = true;
   }
   const std::uint32_t n = std::max<std::uint32_t>(1, options.bots);
+  const std::size_t threads = std::clamp<std::size_t>(options.threads, 1, 64);
+  std::vector<std::unique_ptr<asio::io_context>> ios;
+  std::vector<asio::executor_work_guard<asio::io_context::executor_type>> guards;
+  for (std::size_t t = 0; t < threads; ++t) {
+    ios.push_back(std::make_unique<asio::io_context>(1));
+    guards.push_back(asio::make_work_guard(*ios.back()));
+  }
   std::vector<Bot> bots(n);
+  std::vector<ThreadTotals> totals(threads);
   std::vector<std::uint32_t> bot_of_avatar;  // by avatar id (server ids are small and dense); n = none
   // [sender * n + receiver]: one update reaches every receiver at about the
-  // same time, so its counters are adjacent in memory.
+  // same time, so its counters are adjacent in memory. Each element is only
+  // touched by its receiver's thread.
   std::vector<std::uint32_t> received(static_cast<std::size_t>(n) * n, 0);
   // Ring of send times per bot: ~10 s of updates in flight (power of two).
   std::size_t ring = 16;
   while (static_cast<double>(ring) < options.rate_hz * 10.0 + 16.0) ring *= 2;
   const std::size_t ring_mask = ring - 1;
-  std::vector<float> latencies_ms;
   const double expected_guess = options.rate_hz * static_cast<double>(n) * static_cast<double>(n - 1) *
                                 std::chrono::duration<double>(options.duration).count();
-  latencies_ms.reserve(static_cast<std::size_t>(std::min(expected_guess * 1.1, 5e7)));
-  Clock::time_point window_start = Clock::time_point::max(), window_end = Clock::time_point::max();
-  std::uint64_t window_sent = 0, deliveries = 0, anomalies = 0, synthesis_failures = 0;
-  double frame_bytes_sum = 0;
+  for (ThreadTotals& t : totals)
+    t.latencies_ms.reserve(static_cast<std::size_t>(std::min(expected_guess * 1.1 / static_cast<double>(threads), 5e7)));
+  std::atomic<std::int64_t> window_start{std::numeric_limits<std::int64_t>::max()};
+  std::atomic<std::int64_t> window_end{std::numeric_limits<std::int64_t>::max()};
+  std::atomic<bool> sending{false};
 
   auto make_update = [&](Bot& bot) {
     pb::ParameterUpdate update;
@@ -92,10 +120,41 @@ LoadReport run_load(const LoadOptions& options) {
     return update;
   };
 
+  // Runs on the bot's thread until its first pose (own avatar from a local
+  // update: what a new client shows at once) or until it stopped.
+  std::function<void(std::uint32_t)> check = [&](std::uint32_t i) {
+    Bot& bot = bots[i];
+    bot.check->expires_after(std::chrono::milliseconds(1));
+    bot.check->async_wait([&, i](boost::system::error_code ec) {
+      if (ec) return;
+      Bot& b = bots[i];
+      if (b.client->state() == ClientState::kStopped) {
+        b.stopped.store(true);
+        return;
+      }
+      if (b.client->joined() && b.client->synthesizer()) {
+        const motion::Database& db = *b.client->database();
+        motion::Pose pose(db.skeleton().segment_count());
+        pb::ParameterUpdate update = make_update(b);
+        update.set_start_ms(1);
+        if (b.client->synthesizer()->synthesize(update, 1.0, pose.view())) {
+          b.first_pose_ms = ms_since(b.started, Clock::now());
+        } else {
+          ++totals[b.thread].synthesis_failures;
+        }
+        b.avatar.store(b.client->avatar());
+        b.pose_done.store(true, std::memory_order_release);
+        return;
+      }
+      check(i);
+    });
+  };
+
   auto start_bot = [&](std::uint32_t i) {
     Bot& bot = bots[i];
+    bot.thread = i % threads;
     bot.rng.seed(1234 + i);
-    bot.send_times.resize(ring);
+    bot.send_times = std::make_unique<std::atomic<std::int64_t>[]>(ring);
     ClientOptions co;
     co.host = options.host;
     co.port = options.port;
@@ -104,138 +163,165 @@ LoadReport run_load(const LoadOptions& options) {
     co.cache_dir = cache;
     co.reconnect = false;
     co.ping_interval = std::chrono::milliseconds(2000);
+    asio::io_context& io = *ios[bot.thread];
     bot.client = std::make_unique<Client>(io.get_executor(), co);
-    bot.timer = std::make_unique<boost::asio::steady_timer>(io);
+    bot.timer = std::make_unique<asio::steady_timer>(io);
+    bot.check = std::make_unique<asio::steady_timer>(io);
+    ThreadTotals& mine = totals[bot.thread];
     bot.client->on_update = [&, i](const pb::ParameterUpdate& update) {
       const auto now = Clock::now();
       if (update.avatar() >= bot_of_avatar.size() || bot_of_avatar[update.avatar()] == n) return;
       const std::uint32_t s = bot_of_avatar[update.avatar()];
       const std::uint32_t k = received[static_cast<std::size_t>(s) * n + i]++;
-      if (k >= bots[s].sent) {
-        ++anomalies;
+      const std::uint64_t sent = bots[s].sent.load(std::memory_order_acquire);
+      if (k >= sent || sent - k > ring) {  // beyond what was sent, or older than the ring
+        ++mine.anomalies;
         return;
       }
-      if (bots[s].sent - k > ring) {  // older than the ring: cannot be timed
-        ++anomalies;
-        return;
-      }
-      const Clock::time_point sent_at = bots[s].send_times[k & ring_mask];
-      if (sent_at >= window_start && sent_at < window_end) {
-        ++deliveries;
-        latencies_ms.push_back(static_cast<float>(ms_since(sent_at, now)));
-        frame_bytes_sum += static_cast<double>(frame_size(update));
+      const std::int64_t sent_at = bots[s].send_times[k & ring_mask].load(std::memory_order_relaxed);
+      if (sent_at >= window_start.load(std::memory_order_relaxed) && sent_at < window_end.load(std::memory_order_relaxed)) {
+        ++mine.deliveries;
+        mine.latencies_ms.push_back(static_cast<float>(static_cast<double>(ns(now) - sent_at) / 1e6));
+        mine.frame_bytes += static_cast<double>(frame_size(update));
       }
     };
-    bot.started = Clock::now();
-    bot.client->start();
+    asio::post(io, [&, i] {
+      bots[i].started = Clock::now();
+      bots[i].client->start();
+      check(i);
+    });
   };
 
-  // Poll until each joined bot has rendered its first pose (own avatar from
-  // a local update: what a new client shows at once).
-  auto poll_first_poses = [&] {
-    std::uint32_t done = 0;
-    for (Bot& bot : bots) {
-      if (!bot.client) continue;
-      if (bot.first_pose_ms < 0 && bot.client->joined() && bot.client->synthesizer()) {
-        const motion::Database& db = *bot.client->database();
-        motion::Pose pose(db.skeleton().segment_count());
-        pb::ParameterUpdate update = make_update(bot);
-        update.set_start_ms(1);
-        if (bot.client->synthesizer()->synthesize(update, 1.0, pose.view()))
-          bot.first_pose_ms = ms_since(bot.started, Clock::now());
-        else
-          ++synthesis_failures;
+  // io threads (each bot lives on one of them; the main thread only
+  // orchestrates, through post() and atomics).
+  std::vector<std::thread> workers;
+  for (std::size_t t = 0; t < threads; ++t)
+    workers.emplace_back([&, t] {
+      asio::io_context& io = *ios[t];
+      if (options.poll_interval.count() <= 0) {
+        io.run();
+        return;
       }
-      if (bot.first_pose_ms >= 0) ++done;
-    }
-    return done;
-  };
-  auto run_until = [&](auto pred, Clock::time_point deadline) {
-    while (!pred() && Clock::now() < deadline) {
-      io.restart();
-      if (options.poll_interval.count() > 0) {
+      while (!io.stopped()) {
         // Bounded: poll() alone keeps running while traffic keeps arriving.
         for (int k = 0; k < 100000 && io.poll_one() > 0; ++k) {
         }
         std::this_thread::sleep_for(options.poll_interval);
-      } else {
-        io.run_for(std::chrono::milliseconds(1));
       }
-    }
+    });
+  auto wait_until = [&](auto pred, Clock::time_point deadline) {
+    while (!pred() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     return pred();
   };
+  auto settled = [&](std::uint32_t i) { return bots[i].pose_done.load(std::memory_order_acquire) || bots[i].stopped.load(); };
 
   const auto connect_deadline = Clock::now() + options.connect_timeout;
   start_bot(0);
-  run_until([&] { return poll_first_poses() == 1 || bots[0].client->state() == ClientState::kStopped; },
-            connect_deadline);
-  report.cold_first_pose_ms = bots[0].first_pose_ms;
-  report.database_bytes = bots[0].client->stats().database_bytes_received;
-  if (bots[0].client->joined())
-    report.database_download_ms = ms_since(bots[0].client->stats().connect_started, bots[0].client->stats().database_ready);
+  wait_until([&] { return settled(0); }, connect_deadline);
   for (std::uint32_t i = 1; i < n; ++i) start_bot(i);
-  run_until([&] { return poll_first_poses() == n; }, connect_deadline);
+  wait_until([&] {
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!settled(i)) return false;
+    return true;
+  }, connect_deadline);
 
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (bots[i].client->joined()) {
-      ++report.joined;
-      const std::uint32_t avatar = bots[i].client->avatar();
-      if (avatar >= bot_of_avatar.size()) bot_of_avatar.resize(avatar + 1, n);
-      bot_of_avatar[avatar] = i;
-    }
-  if (report.joined > 0) {
-    const motion::Database& db = *bots[0].client->database();
-    report.skeleton_segments = static_cast<std::uint32_t>(db.skeleton().segment_count());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!bots[i].pose_done.load(std::memory_order_acquire)) continue;
+    ++report.joined;
+    const std::uint32_t avatar = bots[i].avatar.load();
+    if (avatar >= bot_of_avatar.size()) bot_of_avatar.resize(avatar + 1, n);
+    bot_of_avatar[avatar] = i;
   }
   std::vector<double> warm;
-  for (std::uint32_t i = 1; i < n; ++i) {
-    if (bots[i].first_pose_ms >= 0) warm.push_back(bots[i].first_pose_ms);
-    report.database_bytes_other_bots += bots[i].client->stats().database_bytes_received;
-  }
+  for (std::uint32_t i = 1; i < n; ++i)
+    if (bots[i].pose_done.load(std::memory_order_acquire) && bots[i].first_pose_ms >= 0) warm.push_back(bots[i].first_pose_ms);
+  if (bots[0].pose_done.load(std::memory_order_acquire)) report.cold_first_pose_ms = bots[0].first_pose_ms;
   std::sort(warm.begin(), warm.end());
   if (!warm.empty()) {
     report.warm_first_pose_ms_max = warm.back();
     report.warm_first_pose_ms_median = warm[warm.size() / 2];
   }
   // Let every Joined/AvatarJoined settle before anyone sends.
-  run_until([] { return false; }, Clock::now() + std::chrono::milliseconds(200));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
 
-  // Senders: one timer per bot at rate_hz, random phase.
+  // Senders: one timer per bot at rate_hz, random phase, on the bot's thread.
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz));
-  bool sending = true;
   std::function<void(std::uint32_t)> arm = [&](std::uint32_t i) {
     Bot& bot = bots[i];
     bot.timer->expires_at(bot.timer->expiry() + period);
     bot.timer->async_wait([&, i](boost::system::error_code ec) {
-      if (ec || !sending) return;
+      if (ec || !sending.load(std::memory_order_relaxed)) return;
       Bot& b = bots[i];
       if (b.client->joined()) {
         std::string error;
         const auto now = Clock::now();
-        b.send_times[b.sent & ring_mask] = now;
-        if (b.client->send_update(make_update(b), &error)) {
-          ++b.sent;
-          if (now >= window_start && now < window_end) ++window_sent;
+        const std::uint64_t k = b.sent.load(std::memory_order_relaxed);
+        b.send_times[k & ring_mask].store(ns(now), std::memory_order_relaxed);
+        // Published before the bytes leave: a receiver on another thread may
+        // get the update before send_update returns.
+        b.sent.store(k + 1, std::memory_order_release);
+        if (!b.client->send_update(make_update(b), &error)) {
+          b.sent.store(k, std::memory_order_release);
+        } else if (ns(now) >= window_start.load(std::memory_order_relaxed) &&
+                   ns(now) < window_end.load(std::memory_order_relaxed)) {
+          ++totals[b.thread].window_sent;
         }
       }
       arm(i);
     });
   };
+  sending = true;
   const auto t0 = Clock::now();
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (!bots[i].client->joined()) continue;
-    bots[i].timer->expires_at(t0 + std::chrono::duration_cast<Clock::duration>(
-                                       period * std::uniform_real_distribution<double>(0, 1)(bots[i].rng)));
-    arm(i);
+    if (!bots[i].pose_done.load(std::memory_order_acquire)) continue;
+    const auto first = t0 + std::chrono::duration_cast<Clock::duration>(
+                                period * std::uniform_real_distribution<double>(0, 1)(bots[i].rng));
+    asio::post(*ios[bots[i].thread], [&, i, first] {
+      bots[i].timer->expires_at(first - period);
+      arm(i);
+    });
   }
-  run_until([] { return false; }, t0 + options.warmup);
-  window_start = Clock::now();
-  window_end = window_start + options.duration;
-  run_until([] { return false; }, window_end);
+  std::this_thread::sleep_until(t0 + options.warmup);
+  const auto start = Clock::now();
+  window_end.store(ns(start + options.duration));
+  window_start.store(ns(start));
+  std::this_thread::sleep_until(start + options.duration);
   sending = false;
-  for (Bot& bot : bots) bot.timer->cancel();
-  run_until([] { return false; }, Clock::now() + options.drain);
+  std::this_thread::sleep_for(options.drain);
 
+  // Stop everything, then read the totals (no thread runs any more).
+  for (std::uint32_t i = 0; i < n; ++i)
+    asio::post(*ios[bots[i].thread], [&, i] {
+      bots[i].timer->cancel();
+      bots[i].check->cancel();
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (auto& io : ios) io->stop();
+  for (auto& w : workers) w.join();
+
+  report.database_bytes = bots[0].client->stats().database_bytes_received;
+  if (bots[0].pose_done.load())
+    report.database_download_ms = ms_since(bots[0].client->stats().connect_started, bots[0].client->stats().database_ready);
+  for (std::uint32_t i = 1; i < n; ++i) report.database_bytes_other_bots += bots[i].client->stats().database_bytes_received;
+  if (report.joined > 0)
+    for (const Bot& bot : bots)
+      if (bot.client->database()) {
+        report.skeleton_segments = static_cast<std::uint32_t>(bot.client->database()->skeleton().segment_count());
+        break;
+      }
+
+  std::uint64_t window_sent = 0, deliveries = 0, anomalies = 0, synthesis_failures = 0;
+  double frame_bytes_sum = 0;
+  std::vector<float> latencies_ms;
+  for (ThreadTotals& t : totals) {
+    window_sent += t.window_sent;
+    deliveries += t.deliveries;
+    anomalies += t.anomalies;
+    synthesis_failures += t.synthesis_failures;
+    frame_bytes_sum += t.frame_bytes;
+    latencies_ms.insert(latencies_ms.end(), t.latencies_ms.begin(), t.latencies_ms.end());
+    t.latencies_ms = {};
+  }
   report.seconds = std::chrono::duration<double>(options.duration).count();
   report.updates_sent = window_sent;
   report.deliveries = deliveries;
@@ -265,13 +351,10 @@ LoadReport run_load(const LoadOptions& options) {
       if (detail.tellp() < 400) detail << "bot" << i << ": " << to_string(c.state()) << " " << c.last_disconnect_reason() << "; ";
     }
   }
-  if (anomalies) detail << anomalies << " updates beyond what was sent; ";
+  if (anomalies) detail << anomalies << " updates beyond what was sent or older than the send-time ring; ";
   report.errors = errors;
   report.error_detail = detail.str();
-  for (Bot& bot : bots) bot.client->stop();
-  io.restart();
-  io.run_for(std::chrono::milliseconds(50));
-  bots.clear();
+  bots.clear();  // closes the sockets
   if (remove_cache) {
     std::error_code ec;
     std::filesystem::remove_all(cache, ec);

@@ -7,9 +7,12 @@
 namespace interpose::testing {
 namespace {
 
-TEST(LoadGenerator, AccountsForEveryDelivery) {
+class LoadGenerator : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(LoadGenerator, AccountsForEveryDelivery) {
   TestServer server;
   client::LoadOptions options;
+  options.threads = GetParam();
   options.port = server.port();
   options.bots = 4;
   options.rate_hz = 20;
@@ -32,6 +35,8 @@ TEST(LoadGenerator, AccountsForEveryDelivery) {
   EXPECT_GE(report.cold_first_pose_ms, 0.0);
   EXPECT_NE(report.to_json().find("\"deliveries_per_s\""), std::string::npos);
 }
+
+INSTANTIATE_TEST_SUITE_P(Threads, LoadGenerator, ::testing::Values(std::size_t{1}, std::size_t{2}));
 
 }  // namespace
 }  // namespace interpose::testing

@@ -38,6 +38,9 @@ struct LoadOptions {
   // many ms, so that each read takes several updates (fewer syscalls per
   // update, up to this much added latency, which the report includes).
   std::chrono::milliseconds poll_interval{0};
+  // io threads; bot i lives on thread i % threads. Latency stays comparable:
+  // all threads share the process's steady clock.
+  std::size_t threads = 1;
 };
 
 struct LoadReport {
@@ -68,8 +71,8 @@ struct LoadReport {
   std::string to_text() const;
 };
 
-// Runs the whole load on `io` (single thread: the calling one). Bounded by
-// connect_timeout + warmup + duration + drain.
+// Runs the whole load on `threads` io threads; the calling thread
+// orchestrates. Bounded by connect_timeout + warmup + duration + drain.
 LoadReport run_load(const LoadOptions& options);
 
 }  // namespace interpose::client
