@@ -1,0 +1,105 @@
+#pragma once
+// Parameterized gaits from real capture: walking takes at several speeds,
+// turning rates or slopes, analysed (capture_clip.h), cut, loop-blended and
+// gridded by the same builder as the synthetic gait
+// (motions::build_gait_grid), into a motion::Database of one skeleton and
+// one kCycle grid that synthesis::GaitStepJob plays.
+//
+// Preparation of each take before the builder sees it:
+//  - the walking section only (standing, trimmed messy frames removed);
+//  - the skeleton must match the first take's: the same joint names with the
+//    same parent names (a take whose joints are listed in another order is
+//    reordered to the first take's order), and every rest translation within
+//    bone_tolerance_m; else the build fails naming the file and the joint;
+//  - heading aligned: the take is rotated about the vertical axis through the
+//    origin so that the root's chord over the cycle the builder will cut
+//    points along +z (takes are recorded walking in any direction; the grid
+//    interpolates world positions, which needs a common heading). The cycle
+//    is found with motions::cut_cycle on the section, as the builder does.
+// The grid parameter of each take is its estimated value (irregular); the
+// builder resamples onto a regular grid of grid_nodes nodes over [min, max].
+//
+// Limitation (runtime, not this builder): a cycle stores a root translation
+// per cycle, not a rotation, so a turning cycle is loop-blended back to its
+// starting heading and playback does not accumulate the turn across cycles;
+// within the cycle the body turns as captured. The seam figures of the
+// report show what the blend had to absorb.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "interpose/capture/capture_clip.h"
+#include "interpose/motion/database.h"
+#include "interpose/motions/gait_builder.h"
+
+namespace interpose::capture {
+
+enum class GaitFamily { kSpeed, kTurn, kSlope };
+const char* gait_family_name(GaitFamily family);       // "speed", "turn", "slope"
+const char* gait_parameter_name(GaitFamily family);    // "speed_m_s", "turn_rate_deg_s", "slope_deg"
+const char* gait_grid_name(GaitFamily family);         // "walk_speed", "walk_turn", "walk_slope"
+std::optional<GaitFamily> parse_gait_family(const std::string& text);  // "speed" | "turn" | "slope"
+
+struct CaptureGaitOptions {
+  AnalysisOptions analysis;
+  double blend_fraction = 0.3;     // motions::CycleOptions
+  std::uint32_t sample_count = 0;  // 0: the longest cycle's frame count
+  std::uint32_t grid_nodes = 0;    // 0: one node per take
+  float bone_tolerance_m = 0.01f;  // rest translation difference allowed between takes
+};
+
+struct CaptureClipReport {
+  std::string file;
+  std::size_t source_frames = 0;
+  std::size_t first_frame = 0, last_frame = 0;  // section used (source frames, inclusive)
+  std::vector<std::string> trims;               // one line per trimmed range, with why
+  float parameter = 0.0f;                       // the estimated value used as the grid parameter
+  ClipAnalysis analysis;
+  double heading_aligned_deg = 0.0;             // rotation applied about +y
+  double cycle_duration_s = 0.0;                // of the cycle the builder cut
+  double step_length_m = 0.0;                   // half the cut cycle's horizontal displacement
+  double seam_position_before_m = 0.0, seam_position_after_m = 0.0;
+};
+
+struct CaptureGaitReport {
+  GaitFamily family = GaitFamily::kSpeed;
+  std::vector<CaptureClipReport> clips;         // in input order
+  motions::GaitGridReport grid;
+  std::vector<std::string> notes;               // skeleton reordering, bone differences
+};
+
+// The parameter a family reads from an analysis (speed, turn rate or slope).
+float family_parameter(GaitFamily family, const ClipAnalysis& analysis);
+
+// Builds the database. Fails (nullopt, *error naming the file) on fewer than
+// two takes, a rejected take (its reason), mismatching skeletons, equal
+// estimated parameters, a builder failure.
+std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<const CaptureClip> takes,
+                                                   const CaptureGaitOptions& options, CaptureGaitReport* report,
+                                                   std::string* error);
+
+// The three families (CMU 007 slow / normal / brisk; Bandai straight / left /
+// right; CMU 74 level and slopes), thin wrappers over build_capture_gait.
+std::optional<motion::Database> build_speed_gait(std::span<const CaptureClip> takes, const CaptureGaitOptions& options,
+                                                 CaptureGaitReport* report, std::string* error);
+std::optional<motion::Database> build_turn_gait(std::span<const CaptureClip> takes, const CaptureGaitOptions& options,
+                                                CaptureGaitReport* report, std::string* error);
+std::optional<motion::Database> build_slope_gait(std::span<const CaptureClip> takes, const CaptureGaitOptions& options,
+                                                 CaptureGaitReport* report, std::string* error);
+
+// Plays the database's grid at a fixed parameter with synthesis::GaitStepJob
+// for `cycles` cycles at frame_rate_hz (first frame at phase 0), as world
+// poses; or, for a sweep, with the parameter moving linearly from `from` to
+// `to` over the frames. Fails on a database without a kCycle grid or a job
+// failure (its message).
+std::optional<motions::Clip> play_gait(const motion::Database& database, float from, float to, double seconds,
+                                       double frame_rate_hz, std::string* error);
+
+// Largest per-frame displacement of any segment origin over a sequence of
+// poses (metres).
+double max_frame_displacement(const motions::Clip& clip);
+
+}  // namespace interpose::capture

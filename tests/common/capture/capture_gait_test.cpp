@@ -1,0 +1,140 @@
+// Capture gait grids from synthetic takes (no ../shared needed): build,
+// skeleton checks, rejected takes, and the plausibility of synthesis at
+// intermediate values.
+#include "interpose/capture/capture_gait.h"
+
+#include <gtest/gtest.h>
+
+#include "capture_checks.h"
+#include "interpose/motion/tracker_figure.h"
+#include "synthetic_takes.h"
+
+namespace {
+
+using namespace interpose;
+using capture::testing::expect_plausible_midpoint;
+using capture::testing::synthetic_take;
+
+std::vector<capture::CaptureClip> speed_takes() {
+  return {synthetic_take("slow", {0.0, 0.0, 0.8, 5.0, 1}), synthetic_take("normal", {0.0, 0.0, 1.0, 5.0, 2}),
+          synthetic_take("brisk", {0.0, 0.0, 1.3, 5.0, 3})};
+}
+
+TEST(CaptureGait, SpeedGridFromSyntheticTakesIsPlausibleBetweenTakes) {
+  const auto takes = speed_takes();
+  std::string error;
+  capture::CaptureGaitReport report;
+  const auto db = capture::build_speed_gait(takes, {}, &report, &error);
+  ASSERT_TRUE(db) << error;
+  ASSERT_EQ(db->grids().size(), 1u);
+  EXPECT_EQ(db->grids()[0].name, "walk_speed");
+  EXPECT_EQ(db->grids()[0].parameter_names[0], "speed_m_s");
+  EXPECT_EQ(db->grids()[0].kind, motion::MotionKind::kCycle);
+  ASSERT_EQ(report.clips.size(), 3u);
+  // Parameters are the estimates, ordered as the takes' speeds; durations fall with speed.
+  EXPECT_LT(report.clips[0].parameter, report.clips[1].parameter);
+  EXPECT_LT(report.clips[1].parameter, report.clips[2].parameter);
+  EXPECT_GT(report.clips[0].cycle_duration_s, report.clips[1].cycle_duration_s);
+  EXPECT_GT(report.clips[1].cycle_duration_s, report.clips[2].cycle_duration_s);
+  for (const auto& c : report.clips) {
+    EXPECT_NEAR(c.step_length_m, motions::walker_gait(0.0).step_length_m, 0.03) << c.file;
+    EXPECT_LT(c.seam_position_after_m, 1e-4) << c.file;
+  }
+  expect_plausible_midpoint(*db, report, takes, 0, 1);
+  expect_plausible_midpoint(*db, report, takes, 1, 2);
+}
+
+TEST(CaptureGait, TurnGridAlignsHeadingsAndKeepsTheTurnSign) {
+  const std::vector<capture::CaptureClip> takes = {synthetic_take("right", {0.0, -30.0, 1.0, 5.0, 1}),
+                                                   synthetic_take("straight", {0.0, 0.0, 1.0, 5.0, 2}),
+                                                   synthetic_take("left", {0.0, 30.0, 1.0, 5.0, 3})};
+  std::string error;
+  capture::CaptureGaitReport report;
+  const auto db = capture::build_turn_gait(takes, {}, &report, &error);
+  ASSERT_TRUE(db) << error;
+  EXPECT_LT(report.clips[0].parameter, -20.0f);
+  EXPECT_NEAR(report.clips[1].parameter, 0.0f, 2.0f);
+  EXPECT_GT(report.clips[2].parameter, 20.0f);
+  // Turning takes were rotated so their cycle's chord points along +z.
+  EXPECT_GT(std::abs(report.clips[0].heading_aligned_deg), 5.0);
+  for (std::size_t node = 0; node < db->grids()[0].grid.node_count(); ++node) {
+    const motion::Vec3 d = db->grids()[0].cycle_displacements[node];
+    EXPECT_NEAR(d.x, 0.0f, 0.02f * d.z) << "node " << node;
+    EXPECT_GT(d.z, 0.5f);
+  }
+  expect_plausible_midpoint(*db, report, takes, 0, 1);
+  expect_plausible_midpoint(*db, report, takes, 1, 2);
+}
+
+TEST(CaptureGait, SlopeGridFromSyntheticTakes) {
+  const std::vector<capture::CaptureClip> takes = {synthetic_take("level", {0.0, 0.0, 1.0, 5.0, 1}),
+                                                   synthetic_take("up7", {7.0, 0.0, 1.0, 5.0, 2}),
+                                                   synthetic_take("up13", {13.0, 0.0, 1.0, 5.0, 3})};
+  std::string error;
+  capture::CaptureGaitReport report;
+  const auto db = capture::build_slope_gait(takes, {}, &report, &error);
+  ASSERT_TRUE(db) << error;
+  EXPECT_NEAR(report.clips[1].parameter, 7.0f, 1.0f);
+  EXPECT_NEAR(report.clips[2].parameter, 13.0f, 1.0f);
+  // The displacement climbs with the slope.
+  const auto& g = db->grids()[0];
+  EXPECT_LT(g.cycle_displacements.front().y, g.cycle_displacements.back().y);
+  EXPECT_GT(g.cycle_displacements.back().y, 0.1f);
+  expect_plausible_midpoint(*db, report, takes, 0, 1);
+}
+
+TEST(CaptureGait, RejectsMismatchedSkeletonsRejectedTakesAndEqualParameters) {
+  std::string error;
+  auto takes = speed_takes();
+  // Rename one joint of the second take: no longer the same skeleton.
+  {
+    std::vector<motion::SegmentDef> segments(takes[1].skeleton.segments().begin(), takes[1].skeleton.segments().end());
+    segments[2].name = "renamed_joint";
+    std::vector<motion::SiteDef> sites(takes[1].skeleton.sites().begin(), takes[1].skeleton.sites().end());
+    auto renamed = motion::Skeleton::Create(segments, sites, &error);
+    ASSERT_TRUE(renamed) << error;
+    auto bad = takes;
+    bad[1].skeleton = *renamed;
+    EXPECT_FALSE(capture::build_speed_gait(bad, {}, nullptr, &error));
+    EXPECT_NE(error.find("normal"), std::string::npos) << error;
+    EXPECT_NE(error.find("share a skeleton"), std::string::npos) << error;
+  }
+  // A longer bone than the first take's.
+  {
+    std::vector<motion::SegmentDef> segments(takes[2].skeleton.segments().begin(), takes[2].skeleton.segments().end());
+    segments[1].attach.y += 0.05f;
+    std::vector<motion::SiteDef> sites(takes[2].skeleton.sites().begin(), takes[2].skeleton.sites().end());
+    auto longer = motion::Skeleton::Create(segments, sites, &error);
+    ASSERT_TRUE(longer) << error;
+    auto bad = takes;
+    bad[2].skeleton = *longer;
+    EXPECT_FALSE(capture::build_speed_gait(bad, {}, nullptr, &error));
+    EXPECT_NE(error.find("brisk"), std::string::npos) << error;
+    EXPECT_NE(error.find("rest translation"), std::string::npos) << error;
+  }
+  // A take with a jump inside is rejected by name, never used.
+  {
+    auto bad = takes;
+    for (std::size_t f = 150; f < bad[0].clip.frame_count(); ++f)
+      for (std::size_t s = 0; s < bad[0].clip.segment_count; ++s)
+        bad[0].clip.frame(f).set_position(s, bad[0].clip.frame(f).position(s) + motion::Vec3(1.0f, 0.0f, 0.0f));
+    EXPECT_FALSE(capture::build_speed_gait(bad, {}, nullptr, &error));
+    EXPECT_NE(error.find("rejected take: slow: frame 150"), std::string::npos) << error;
+  }
+  // The same take twice: equal estimates.
+  {
+    const std::vector<capture::CaptureClip> twice = {takes[0], takes[0]};
+    EXPECT_FALSE(capture::build_speed_gait(twice, {}, nullptr, &error));
+    EXPECT_NE(error.find("same estimated"), std::string::npos) << error;
+  }
+  EXPECT_FALSE(capture::build_speed_gait(std::span(takes).first(1), {}, nullptr, &error));
+  EXPECT_NE(error.find("at least 2"), std::string::npos) << error;
+}
+
+TEST(CaptureGait, FamilyNamesParseBack) {
+  for (auto f : {capture::GaitFamily::kSpeed, capture::GaitFamily::kTurn, capture::GaitFamily::kSlope})
+    EXPECT_EQ(capture::parse_gait_family(capture::gait_family_name(f)), f);
+  EXPECT_FALSE(capture::parse_gait_family("height"));
+}
+
+}  // namespace
