@@ -29,7 +29,9 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 Pose rest_pose() {
   const motion::Skeleton& skeleton = motion::tracker_figure();
   Pose pose(skeleton.segment_count());
-  motion::to_absolute(skeleton, motion::rest_local_pose(skeleton), pose.view());
+  motion::LocalPose local = motion::rest_local_pose(skeleton);
+  local.translations[motion::tracker::kHips] = Vec3(0.0f, motion::tracker::kHipsHeight, 0.0f);  // standing on y = 0
+  motion::to_absolute(skeleton, local, pose.view());
   return pose;
 }
 

@@ -98,7 +98,7 @@ TEST(Helix, InReachHelixIsFollowedWithinAFewMillimetres) {
   EXPECT_TRUE(interpose::testing::PoseNear(run.poses.back(), rest, 2e-3f, 1e-2f));
   // No pop: the hand is slow where the phases meet (the reach motion holds
   // its key pose, the path is slow), and never jumps anywhere.
-  EXPECT_LT(run.max_step, 0.03) << "hand moved more than 3 cm in one 120 Hz frame";
+  EXPECT_LT(run.max_step, 0.02) << "hand moved more than 2 cm in one 120 Hz frame";
   for (std::size_t k = 1; k < run.frames.size(); ++k)
     if (run.frames[k].phase != run.frames[k - 1].phase && run.frames[k - 1].phase != PathPhase::kBefore) {
       for (std::size_t j = std::max<std::size_t>(k, 3) - 2; j < std::min(k + 3, run.frames.size()); ++j)

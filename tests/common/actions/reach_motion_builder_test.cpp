@@ -47,9 +47,22 @@ TEST(ReachMotionActor, ReachStartsAndEndsAtRestAndHitsTheGoalAtTheKeyInstant) {
   const std::size_t mid = static_cast<std::size_t>(0.5 * r->timing.reach_seconds * 60.0);
   const float mid_step = glm::length(right_hand(r->clip.frame(mid + 1)) - right_hand(r->clip.frame(mid)));
   EXPECT_LT(first_step, 0.05f * mid_step);
-  // Every frame obeys the skeleton.
-  for (std::size_t f = 0; f < r->clip.frame_count(); ++f)
-    EXPECT_LT(reach::max_relative_limb_length_error(motion::tracker_figure(), r->clip.frame(f)), 1e-5f) << f;
+  // Every frame obeys the skeleton; the figure stands on the floor and its
+  // feet stay (nearly) planted: the ankles of rest and key pose coincide.
+  const auto& skeleton = motion::tracker_figure();
+  const auto foot = [&](motion::PoseConstView pose, const char* name) {
+    const motion::SiteDef& s = skeleton.sites()[*skeleton.find_site(name)];
+    return motion::transform_point(pose, static_cast<std::size_t>(s.segment), s.offset);
+  };
+  EXPECT_NEAR(foot(rest, "left_foot").y, 0.05f, 1e-5f);
+  float slide = 0.0f;
+  for (std::size_t f = 0; f < r->clip.frame_count(); ++f) {
+    EXPECT_LT(reach::max_relative_limb_length_error(skeleton, r->clip.frame(f)), 1e-5f) << f;
+    for (const char* name : {"left_foot", "right_foot"})
+      slide = std::max(slide, glm::length(foot(r->clip.frame(f), name) - foot(rest, name)));
+  }
+  std::printf("largest foot displacement during the reach: %.1f mm\n", slide * 1e3f);
+  EXPECT_LT(slide, 0.03f);
 }
 
 TEST(ReachMotionActor, FartherGoalsTakeLonger) {

@@ -54,7 +54,8 @@
 namespace interpose::actions {
 
 // Standing at rest, arms hanging: the tracker figure's rest pose (identity
-// local rotations, rest translations).
+// local rotations, rest translations) with the hips 0.95 m above the floor
+// (ankles at y = 0.05, where the synthetic actor plants them).
 motion::Pose rest_pose();
 // The right-hand site of a tracker-figure pose (forward kinematics).
 motion::Vec3 right_hand(motion::PoseConstView pose);
