@@ -3,7 +3,7 @@
 //   build/<dir>/tests/bench/actions/interpose_bench_actions
 //       --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
 // Data: the default static reach grid and the default reach-motion grid
-// (3 x 3 x 2 nodes, 6 segments, 169 samples), tests/common/actions/actions_fixture.h.
+// (3 x 3 x 2 nodes, 6 segments, 143 samples), tests/common/actions/actions_fixture.h.
 #include <benchmark/benchmark.h>
 
 #include <array>
