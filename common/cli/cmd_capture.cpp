@@ -8,6 +8,8 @@
 // the synthetic gait), prints the per-take report, and exports a synthesized
 // walk at VALUE (default: halfway between the two lowest estimates) as BVH
 // (metres, ZXY) via interpose::bvh, so it can be looked at in any viewer.
+// Turn grids hold straightened cycles; the export re-applies the turn at the
+// requested rate (capture::turn_heading) so the BVH walks the curve.
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -185,8 +187,10 @@ int run_gait(const std::vector<std::string>& args) {
   synthesis::MotionWindow window;
   if (const auto st = synthesis::MotionWindow::Compute(*database, 0, {&at, 1}, &window); !st)
     throw std::runtime_error(st.error);
-  const auto played = capture::play_gait(*database, at, at, cycles * window.duration, fps, &error);
+  auto played = capture::play_gait(*database, at, at, cycles * window.duration, fps, &error);
   if (!played) throw std::runtime_error(error);
+  // Turn grids store straightened cycles (capture_gait.h); put the turn back for viewing.
+  if (*family == capture::GaitFamily::kTurn) capture::turn_heading(*played, at * 3.14159265358979323846 / 180.0, 0.0);
   std::filesystem::create_directories(out_dir);
   char name[128];
   std::snprintf(name, sizeof name, "%s_%.3f.bvh", capture::gait_grid_name(*family), static_cast<double>(at));

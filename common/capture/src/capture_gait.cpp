@@ -94,6 +94,33 @@ void rotate_about_vertical(motions::Clip& clip, double angle) {
 
 }  // namespace
 
+void turn_heading(motions::Clip& clip, double rate_rad_s, double reference_seconds) {
+  const std::size_t n = clip.frame_count();
+  if (n == 0 || rate_rad_s == 0.0) return;
+  const Vec3 up(0.0f, 1.0f, 0.0f);
+  auto angle = [&](double frame) { return rate_rad_s * (frame / clip.frame_rate_hz - reference_seconds); };
+  Vec3 previous_root = clip.frame(0).position(0);
+  Vec3 new_root = previous_root;
+  for (std::size_t f = 0; f < n; ++f) {
+    const motion::PoseView pose = clip.frame(f);
+    const Vec3 root = pose.position(0);
+    if (f > 0) {
+      // The root's own horizontal step, turned by the heading change at mid-step.
+      Vec3 step = root - previous_root;
+      const float dy = step.y;
+      step.y = 0.0f;
+      step = glm::angleAxis(static_cast<float>(angle(static_cast<double>(f) - 0.5)), up) * step;
+      new_root += Vec3(step.x, dy, step.z);
+    }
+    previous_root = root;
+    const Quat q = glm::angleAxis(static_cast<float>(angle(static_cast<double>(f))), up);
+    for (std::size_t s = 0; s < clip.segment_count; ++s) {
+      pose.set_position(s, new_root + q * (pose.position(s) - root));
+      pose.set_orientation(s, glm::normalize(q * pose.orientation(s)));
+    }
+  }
+}
+
 const char* gait_family_name(GaitFamily family) {
   switch (family) {
     case GaitFamily::kSpeed: return "speed";
@@ -174,6 +201,11 @@ std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<
       if (issue.trimmed) r.trims.push_back(issue.message);
     r.parameter = family_parameter(family, r.analysis);
     motions::Clip section = reorder(walking_section(take, r.analysis), order);
+    if (family == GaitFamily::kTurn) {
+      // Straighten the walk (see the header): heading frozen at mid-section.
+      turn_heading(section, -r.analysis.turn_rate_deg_s / kDeg, 0.5 * section.duration());
+      r.straightened_deg_s = r.analysis.turn_rate_deg_s;
+    }
     const auto cycle = motions::cut_cycle(ref, section, cycle_options, 0, &why);
     if (!cycle) return failed(take.file + ": " + why);
     const Vec3 d = cycle->displacement;
@@ -197,6 +229,16 @@ std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<
   grid_options.cycle = cycle_options;
   grid_options.sample_count = options.sample_count;
   grid_options.grid_nodes = options.grid_nodes;
+  if (grid_options.grid_nodes == 0) {
+    std::vector<float> sorted;
+    for (const CaptureClipReport& c : local.clips) sorted.push_back(c.parameter);
+    std::sort(sorted.begin(), sorted.end());
+    double gap = sorted.back() - sorted.front();
+    for (std::size_t i = 1; i < sorted.size(); ++i) gap = std::min<double>(gap, sorted[i] - sorted[i - 1]);
+    const double spacing = 0.4 * gap;
+    const double nodes = std::ceil((sorted.back() - sorted.front()) / spacing - 1e-6) + 1.0;
+    grid_options.grid_nodes = static_cast<std::uint32_t>(std::clamp(nodes, 2.0, 65.0));
+  }
   std::string why;
   auto grid = motions::build_gait_grid(ref, examples, grid_options, &local.grid, &why);
   if (!grid) return failed(why);

@@ -23,9 +23,10 @@ inline double horizontal_length(const motion::Vec3& d) {
 // Checks the grid at the value halfway between the estimates of takes a and b
 // (indices into report.clips, parameters adjacent in sorted order):
 //  - cycle duration and per-cycle horizontal displacement between those of a and b;
-//  - contact pattern: over 4 played cycles, one left and one right touchdown
-//    per cycle (+-1 overall), the right landing at a phase after the left
-//    within the phases of a and b widened by 0.1;
+//  - contact pattern: over 4 played cycles, as many touchdowns of each foot
+//    as the grid's own cycles at a and b show (between their counts), 3-5
+//    left ones, and the right foot landing at a phase after the left within
+//    the neighbours' phases widened by 0.1;
 //  - no pop: a sweep over the whole parameter range moves no segment farther
 //    per frame than the data's own largest per-frame move at the same rate.
 inline void expect_plausible_midpoint(const motion::Database& database, const CaptureGaitReport& report,
@@ -44,33 +45,59 @@ inline void expect_plausible_midpoint(const motion::Database& database, const Ca
   EXPECT_GE(stride, std::min(sa, sb) - 1e-4);
   EXPECT_LE(stride, std::max(sa, sb) + 1e-4);
 
-  // Contact pattern over 4 cycles at 30 Hz.
+  // Contact pattern over 4 cycles at 30 Hz: the same detector on the played
+  // midpoint and on the played neighbouring takes (the grid's own cycles at
+  // their parameters) finds as many touchdowns per foot, the right foot
+  // landing at a phase after the left within the neighbours' phases.
   std::string error;
   const double rate = 30.0;
-  const auto played = play_gait(database, mid, mid, 4.0 * window.duration, rate, &error);
-  ASSERT_TRUE(played) << error;
   const auto left = motions::find_body_point(database.skeleton(), takes[0].feet.left, &error);
   const auto right = motions::find_body_point(database.skeleton(), takes[0].feet.right, &error);
   ASSERT_TRUE(left && right) << error;
-  const motion::Vec3 travel = played->frame(played->frame_count() - 1).position(0) - played->frame(0).position(0);
-  const double threshold = options.analysis.contact_speed_fraction * horizontal_length(travel) / played->duration();
-  const auto lt = motions::touchdown_times(*played, *left, threshold);
-  const auto rt = motions::touchdown_times(*played, *right, threshold);
-  EXPECT_GE(lt.size(), 3u);
-  EXPECT_LE(lt.size(), 5u);
-  EXPECT_LE(std::abs(static_cast<long>(lt.size()) - static_cast<long>(rt.size())), 1);
-  const double phase_a = report.grid.cycles[a].right_touchdown_phase;
-  const double phase_b = report.grid.cycles[b].right_touchdown_phase;
-  std::size_t checked = 0;
-  for (double t : lt) {
-    const auto next = std::upper_bound(rt.begin(), rt.end(), t);
-    if (next == rt.end()) continue;
-    const double phase = (*next - t) / window.duration;
-    EXPECT_GE(phase, std::min(phase_a, phase_b) - 0.1) << "left at " << t << " s";
-    EXPECT_LE(phase, std::max(phase_a, phase_b) + 0.1) << "left at " << t << " s";
-    ++checked;
+  struct Contacts {
+    std::vector<double> left, right;
+    double duration = 0.0;
+  };
+  auto contacts = [&](float p) {
+    Contacts c;
+    synthesis::MotionWindow w;
+    EXPECT_TRUE(synthesis::MotionWindow::Compute(database, 0, {&p, 1}, &w).ok());
+    c.duration = w.duration;
+    const auto played = play_gait(database, p, p, 4.0 * w.duration, rate, &error);
+    EXPECT_TRUE(played) << error;
+    if (!played) return c;
+    const motion::Vec3 travel = played->frame(played->frame_count() - 1).position(0) - played->frame(0).position(0);
+    const double threshold = options.analysis.contact_speed_fraction * horizontal_length(travel) / played->duration();
+    c.left = motions::touchdown_times(*played, *left, threshold);
+    c.right = motions::touchdown_times(*played, *right, threshold);
+    return c;
+  };
+  auto right_phases = [](const Contacts& c) {
+    std::vector<double> phases;
+    for (double t : c.left) {
+      const auto next = std::upper_bound(c.right.begin(), c.right.end(), t);
+      if (next != c.right.end()) phases.push_back(std::fmod((*next - t) / c.duration, 1.0));
+    }
+    return phases;
+  };
+  const Contacts ca = contacts(pa), cb = contacts(pb), cm = contacts(mid);
+  EXPECT_GE(cm.left.size(), 3u);
+  EXPECT_LE(cm.left.size(), 5u);
+  EXPECT_GE(cm.left.size(), std::min(ca.left.size(), cb.left.size()));
+  EXPECT_LE(cm.left.size(), std::max(ca.left.size(), cb.left.size()));
+  EXPECT_GE(cm.right.size(), std::min(ca.right.size(), cb.right.size()));
+  EXPECT_LE(cm.right.size(), std::max(ca.right.size(), cb.right.size()));
+  std::vector<double> neighbour_phases = right_phases(ca);
+  for (double p : right_phases(cb)) neighbour_phases.push_back(p);
+  const auto mid_phases = right_phases(cm);
+  if (!neighbour_phases.empty()) {
+    const auto [lo_it, hi_it] = std::minmax_element(neighbour_phases.begin(), neighbour_phases.end());
+    for (double p : mid_phases) {
+      EXPECT_GE(p, *lo_it - 0.1);
+      EXPECT_LE(p, *hi_it + 0.1);
+    }
+    EXPECT_FALSE(mid_phases.empty());
   }
-  EXPECT_GE(checked, 2u);
 
   // No pop during a sweep over the whole range (6 cycles), against the data's own largest move.
   float lo = report.clips[0].parameter, hi = lo;

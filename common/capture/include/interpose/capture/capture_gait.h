@@ -16,14 +16,26 @@
 //    points along +z (takes are recorded walking in any direction; the grid
 //    interpolates world positions, which needs a common heading). The cycle
 //    is found with motions::cut_cycle on the section, as the builder does.
+//  - turning takes (family kTurn only) are straightened first: the heading
+//    change at the estimated turn rate is removed (turn_heading with the
+//    opposite rate, about mid-section), so the cycle is stored in a frame
+//    that turns with the walker and loops without the feet sliding. Why: a
+//    MotionGrid cycle carries a root translation per cycle but no rotation,
+//    so an unstraightened turning cycle can only be loop-blended back to its
+//    start heading (measured on Bandai: 0.37-0.47 m seams, feet sliding
+//    ~1.2 m/s during stance at playback). Playback of the grid therefore
+//    walks straight with the turning gait's body mechanics (lean, step
+//    asymmetry); turn_heading(played, +rate) re-applies the turn offline (the
+//    CLI does for its BVH). A runtime turn needs a per-cycle yaw in
+//    MotionGrid / GaitStepJob (not in this module).
 // The grid parameter of each take is its estimated value (irregular); the
-// builder resamples onto a regular grid of grid_nodes nodes over [min, max].
-//
-// Limitation (runtime, not this builder): a cycle stores a root translation
-// per cycle, not a rotation, so a turning cycle is loop-blended back to its
-// starting heading and playback does not accumulate the turn across cycles;
-// within the cycle the body turns as captured. The seam figures of the
-// report show what the blend had to absorb.
+// builder resamples onto a regular grid over [min, max]. grid_nodes 0 picks
+// a spacing of at most 0.4 x the smallest gap between takes (2..65 nodes), so
+// that a value between two adjacent takes lies between nodes interpolated
+// from those two takes (with one node per take, a node between takes a and b
+// next to one between b and c lets the duration at a value between a and b
+// leave [a, b]: measured 0.6804 s between CMU 74_14 and 74_16's 0.5788 /
+// 0.6783 s).
 
 #include <cstdint>
 #include <optional>
@@ -47,7 +59,7 @@ struct CaptureGaitOptions {
   AnalysisOptions analysis;
   double blend_fraction = 0.3;     // motions::CycleOptions
   std::uint32_t sample_count = 0;  // 0: the longest cycle's frame count
-  std::uint32_t grid_nodes = 0;    // 0: one node per take
+  std::uint32_t grid_nodes = 0;    // 0: from the smallest gap between takes (see above)
   float bone_tolerance_m = 0.01f;  // rest translation difference allowed between takes
 };
 
@@ -59,6 +71,7 @@ struct CaptureClipReport {
   float parameter = 0.0f;                       // the estimated value used as the grid parameter
   ClipAnalysis analysis;
   double heading_aligned_deg = 0.0;             // rotation applied about +y
+  double straightened_deg_s = 0.0;              // turn rate removed (kTurn), deg/s
   double cycle_duration_s = 0.0;                // of the cycle the builder cut
   double step_length_m = 0.0;                   // half the cut cycle's horizontal displacement
   double seam_position_before_m = 0.0, seam_position_after_m = 0.0;
@@ -97,6 +110,15 @@ std::optional<motion::Database> build_slope_gait(std::span<const CaptureClip> ta
 // failure (its message).
 std::optional<motions::Clip> play_gait(const motion::Database& database, float from, float to, double seconds,
                                        double frame_rate_hz, std::string* error);
+
+// Turns a clip's heading at a constant rate about the vertical (rad/s,
+// positive = left), zero at reference_seconds: each frame's root horizontal
+// step is turned by the heading at mid-step and re-integrated from the first
+// frame's root, and every segment keeps its offset from the root turned by
+// the frame's heading. With -rate it straightens a walk turning at `rate`;
+// applied with +rate to the result it restores the walk (up to float
+// rounding).
+void turn_heading(motions::Clip& clip, double rate_rad_s, double reference_seconds);
 
 // Largest per-frame displacement of any segment origin over a sequence of
 // poses (metres).
