@@ -9,5 +9,7 @@ add_library(interpose_synthesis
 add_library(interpose::synthesis ALIAS interpose_synthesis)
 target_include_directories(interpose_synthesis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(interpose_synthesis PUBLIC interpose::motion)
-# sqrt must map to the vector instruction (no errno side path) in the time blend.
+# Includes the motion core's pyramid kernel (interpose/motion/detail/pyramid_kernel.h):
+# sqrt must map to the vector instruction (no errno side path), and 8-float
+# vectors pass between force-inlined functions.
 set_source_files_properties(src/motion_synthesis.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Wno-psabi")

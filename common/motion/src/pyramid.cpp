@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "interpose/motion/detail/pyramid_kernel.h"
+
 namespace interpose::motion {
 
 namespace {
@@ -97,37 +99,12 @@ void weight_coefficients(double t, std::array<float, kTerms>& out) {
   }
 }
 
-using v8f = float __attribute__((vector_size(32)));
-using v8i = int __attribute__((vector_size(32)));
+using detail::Block;
+using detail::Level;
+using detail::v8f;
+using detail::v8i;
 
-#define INTERPOSE_INLINE [[gnu::always_inline]] inline
-
-// One component row (8 segments) of a pose block.
-INTERPOSE_INLINE v8f load_row(const float* block, std::size_t row) {
-  v8f v;
-  std::memcpy(&v, block + row * kLanes, sizeof v);
-  return v;
-}
-INTERPOSE_INLINE void store_row(float* block, std::size_t row, v8f v) {
-  std::memcpy(block + row * kLanes, &v, sizeof v);
-}
-INTERPOSE_INLINE v8f splat(float s) {
-  v8f v;
-  for (std::size_t i = 0; i < kLanes; ++i) v[i] = s;
-  return v;
-}
-INTERPOSE_INLINE v8i bits(v8f v) { return reinterpret_cast<v8i>(v); }
-INTERPOSE_INLINE v8f from_bits(v8i v) { return reinterpret_cast<v8f>(v); }
-INTERPOSE_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
-
-// Estrin's scheme for the kTerms = 6 polynomial: 5 multiplies and 5 adds as
-// Horner (plus y^2 and y^4, shared by both weights), but a dependency chain of
-// 3 steps instead of 5.
-static_assert(kTerms == 6, "estrin() is written out for 6 terms");
-INTERPOSE_INLINE v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
-  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y;
-  return (p01 + p23 * y2) + p45 * y4;
-}
+INTERPOSE_PYRAMID_INLINE v8i max_int(v8i a, v8i b) { return a > b ? a : b; }
 
 // Input checks accumulated over a whole Run, tested once at the end: the
 // largest |(|q|^2 - 1)| of the corner quaternions and the largest |position|
@@ -139,66 +116,14 @@ struct Checks {
   v8i zero_norm{};
 };
 
-INTERPOSE_INLINE void check_unit(v8f x, v8f y, v8f z, v8f w, Checks& checks) {
-  const v8f deviation = ((x * x + y * y) + (z * z + w * w)) - 1.0f;
-  checks.quat_deviation = max_int(checks.quat_deviation, bits(deviation) & 0x7fffffff);
+INTERPOSE_PYRAMID_INLINE Block load_checked_corner(const float* block, Checks& checks) {
+  const Block b = detail::load_block(block);
+  const v8f deviation = detail::dot4(b.q, b.q) - 1.0f;
+  checks.quat_deviation = max_int(checks.quat_deviation, detail::bits(deviation) & 0x7fffffff);
+  return b;
 }
 
-// One pyramid level's weights, broadcast once per Run into a local array that
-// no store of the pyramid can alias, so the compiler may keep them in
-// registers across a level (the x86-64-v4 path has 32 of them).
-struct Level {
-  v8f u;
-  v8f c0[kTerms];  // polynomial coefficients of the lower operand's weight
-  v8f c1[kTerms];  // and of the upper operand's
-};
-
-// One pairwise interpolation of a block: lerp positions; series slerp of the
-// orientations along the shortest arc. With kCheck (pyramid level 0, the raw
-// corners) both operands' unit length is checked.
-template <bool kCheck>
-INTERPOSE_INLINE void interpolate(const float* a, const float* b, float* out, const Level& level, Checks& checks) {
-  const v8f ax = load_row(a, kQx), ay = load_row(a, kQy), az = load_row(a, kQz), aw = load_row(a, kQw);
-  const v8f bx = load_row(b, kQx), by = load_row(b, kQy), bz = load_row(b, kQz), bw = load_row(b, kQw);
-  const v8f pa[3] = {load_row(a, kPx), load_row(a, kPy), load_row(a, kPz)};
-  const v8f pb[3] = {load_row(b, kPx), load_row(b, kPy), load_row(b, kPz)};
-  if constexpr (kCheck) {
-    check_unit(ax, ay, az, aw, checks);
-    check_unit(bx, by, bz, bw, checks);
-  }
-  const v8f dot = (ax * bx + ay * by) + (az * bz + aw * bw);
-  // Shortest arc: where dot < 0 use -b, i.e. |dot| and a negated b weight.
-  const v8i sign = bits(dot) & static_cast<int>(0x80000000u);
-  const v8f y = from_bits(bits(dot) ^ sign) - 1.0f;  // cos(theta) - 1 in [-1, 0]
-  const v8f y2 = y * y, y4 = y2 * y2;
-  const v8f w0 = estrin(level.c0, y, y2, y4);
-  const v8f w1 = from_bits(bits(estrin(level.c1, y, y2, y4)) ^ sign);
-  // All loads happen before the first store: `out` may be `a` or `b`.
-  for (std::size_t c = 0; c < 3; ++c) store_row(out, kPx + c, pa[c] + level.u * (pb[c] - pa[c]));
-  store_row(out, kQx, w0 * ax + w1 * bx);
-  store_row(out, kQy, w0 * ay + w1 * by);
-  store_row(out, kQz, w0 * az + w1 * bz);
-  store_row(out, kQw, w0 * aw + w1 * bw);
-}
-
-// Unit-length output orientations; output positions checked finite (a
-// non-finite corner position propagates to the output whatever its weight).
-INTERPOSE_INLINE void finish(float* out, Checks& checks) {
-  const v8f qx = load_row(out, kQx), qy = load_row(out, kQy), qz = load_row(out, kQz), qw = load_row(out, kQw);
-  const v8f n2 = (qx * qx + qy * qy) + (qz * qz + qw * qw);
-  v8f norm;
-  for (std::size_t l = 0; l < kLanes; ++l) norm[l] = __builtin_sqrtf(n2[l]);
-  const v8f inv = 1.0f / norm;
-  store_row(out, kQx, qx * inv);
-  store_row(out, kQy, qy * inv);
-  store_row(out, kQz, qz * inv);
-  store_row(out, kQw, qw * inv);
-  for (std::size_t c = kPx; c <= kPz; ++c)
-    checks.position_magnitude = max_int(checks.position_magnitude, bits(load_row(out, c)) & 0x7fffffff);
-  checks.zero_norm |= ~(n2 > 0.0f);
-}
-
-INTERPOSE_INLINE bool passed(const Checks& checks) {
+INTERPOSE_PYRAMID_INLINE bool passed(const Checks& checks) {
   const v8i bad = (checks.quat_deviation > std::bit_cast<int>(kUnitQuatTolerance)) |
                   (checks.position_magnitude >= 0x7f800000) | checks.zero_norm;
   int any = 0;
@@ -206,58 +131,36 @@ INTERPOSE_INLINE bool passed(const Checks& checks) {
   return any == 0;
 }
 
-// The whole pose, block by block: level 0 reads the corners, level d reads
-// level d - 1's nodes from scratch, the last level writes the output. Inlined
-// into entry points compiled for x86-64-v4 (AVX-512VL, 256-bit vectors, 32
-// registers), x86-64-v3 (AVX2) and baseline x86-64 (SSE2); every lane goes
-// through the same IEEE operations in the same order on each, so their results
-// are bit-identical.
-INTERPOSE_INLINE bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights, PoseView output) {
+// The whole pose, block by block, with the shared kernel: level 0 reads and
+// checks the raw corners (unit orientations); the root is normalized, and
+// its positions checked finite (a non-finite corner position propagates to
+// the output whatever its weight) and its length non-zero. Compiled into one
+// entry point per instruction-set path (detail::PathEntryPoints).
+INTERPOSE_PYRAMID_INLINE bool run_pyramid_impl(const PoseConstView* corners, const PyramidWeights& weights,
+                                               PoseView output) {
   const std::size_t p = weights.dimensions;
   const std::size_t blocks = block_count(output.segment_count);
   Level levels[kMaxGridDimensions];
-  for (std::size_t d = 0; d < p; ++d) {
-    levels[d].u = splat(weights.u[d]);
-    for (std::size_t i = 0; i < kTerms; ++i) {
-      levels[d].c0[i] = splat(weights.c0[d][i]);
-      levels[d].c1[i] = splat(weights.c1[d][i]);
-    }
-  }
+  detail::broadcast_levels(weights, levels);
   Checks checks;
-  alignas(32) float scratch[kMaxCorners / 2][kBlockFloats];
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t offset = blk * kBlockFloats;
-    float* out = output.data + offset;
-    std::size_t count = std::size_t{1} << (p - 1);
-    for (std::size_t k = 0; k < count; ++k)
-      interpolate<true>(corners[2 * k].data + offset, corners[2 * k + 1].data + offset, p == 1 ? out : scratch[k],
-                        levels[0], checks);
-    for (std::size_t d = 1; d < p; ++d) {
-      count /= 2;
-      // In place: node k reads nodes 2k and 2k + 1 (>= k) before writing k.
-      for (std::size_t k = 0; k < count; ++k)
-        interpolate<false>(scratch[2 * k], scratch[2 * k + 1], d + 1 == p ? out : scratch[k], levels[d], checks);
-    }
-    finish(out, checks);
+    Block root = detail::reduce_block(p, levels, [&](std::size_t k) INTERPOSE_PYRAMID_LAMBDA {
+      const Block a = load_checked_corner(corners[2 * k].data + offset, checks);
+      const Block b = load_checked_corner(corners[2 * k + 1].data + offset, checks);
+      return detail::interpolate(a, b, levels[0]);
+    });
+    const v8f n2 = detail::normalize_orientations(root);
+    detail::store_block(output.data + offset, root);
+    for (std::size_t c = 0; c < 3; ++c)
+      checks.position_magnitude = max_int(checks.position_magnitude, detail::bits(root.p[c]) & 0x7fffffff);
+    checks.zero_norm |= ~(n2 > 0.0f);
   }
   return passed(checks);
 }
 
-[[gnu::target("arch=x86-64-v4")]] bool run_pyramid_x86_64_v4(const PoseConstView* corners,
-                                                             const PyramidWeights& weights, PoseView output) {
-  return run_pyramid_impl(corners, weights, output);
-}
-
-[[gnu::target("arch=x86-64-v3")]] bool run_pyramid_x86_64_v3(const PoseConstView* corners,
-                                                             const PyramidWeights& weights, PoseView output) {
-  return run_pyramid_impl(corners, weights, output);
-}
-
-bool run_pyramid_baseline(const PoseConstView* corners, const PyramidWeights& weights, PoseView output) {
-  return run_pyramid_impl(corners, weights, output);
-}
-
-using RunPyramidFn = bool (*)(const PoseConstView*, const PyramidWeights&, PoseView);
+using PyramidEntryPoints = detail::PathEntryPoints<&run_pyramid_impl>;
+using RunPyramidFn = PyramidEntryPoints::Fn;
 
 bool cpu_supports(PyramidPath path) {
   __builtin_cpu_init();
@@ -267,15 +170,6 @@ bool cpu_supports(PyramidPath path) {
     case PyramidPath::kBaseline: return true;
   }
   return false;
-}
-
-RunPyramidFn path_function(PyramidPath path) {
-  switch (path) {
-    case PyramidPath::kX86_64_V4: return &run_pyramid_x86_64_v4;
-    case PyramidPath::kX86_64_V3: return &run_pyramid_x86_64_v3;
-    case PyramidPath::kBaseline: break;
-  }
-  return &run_pyramid_baseline;
 }
 
 // Chosen once per process from the CPU's features: the widest path it runs.
@@ -328,7 +222,7 @@ JobStatus PyramidJob::Validate() const {
   return JobStatus::Ok();
 }
 
-JobStatus PyramidJob::Run() const { return run_on(*this, path_function(best_path())); }
+JobStatus PyramidJob::Run() const { return run_on(*this, PyramidEntryPoints::dispatched()); }
 
 PyramidPath pyramid_dispatched_path() { return best_path(); }
 
@@ -336,11 +230,11 @@ bool pyramid_path_supported(PyramidPath path) { return cpu_supports(path); }
 
 JobStatus run_pyramid_on_path_for_testing(const PyramidJob& job, PyramidPath path) {
   if (!cpu_supports(path)) return JobStatus::Fail("PyramidJob: this CPU cannot run the requested code path");
-  return run_on(job, path_function(path));
+  return run_on(job, PyramidEntryPoints::for_path(path));
 }
 
 JobStatus run_pyramid_baseline_for_testing(const PyramidJob& job) {
-  return run_on(job, path_function(PyramidPath::kBaseline));
+  return run_on(job, PyramidEntryPoints::for_path(PyramidPath::kBaseline));
 }
 
 }  // namespace interpose::motion

@@ -1,10 +1,8 @@
 #include "interpose/synthesis/motion_synthesis.h"
 
-#include <array>
 #include <cmath>
-#include <cstring>
 
-#include "interpose/motion/pyramid.h"
+#include "interpose/motion/detail/pyramid_kernel.h"
 #include "interpose/motion/sample_lookup.h"
 
 namespace interpose::synthesis {
@@ -13,62 +11,15 @@ namespace {
 
 using motion::kBlockFloats;
 using motion::kLanes;
-using motion::kPx;
-using motion::kPz;
-using motion::kQw;
-using motion::kQx;
-
-using v8f = float __attribute__((vector_size(32)));
-using v8i = int __attribute__((vector_size(32)));
-
-[[gnu::always_inline]] inline v8f load(const float* p) {
-  v8f v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void store(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
-[[gnu::always_inline]] inline v8f splat(float s) {
-  v8f v;
-  for (std::size_t i = 0; i < kLanes; ++i) v[i] = s;
-  return v;
-}
-
-// One 8-segment block held in registers: position rows x, y, z and
-// quaternion rows x, y, z, w (pose.h component order).
-struct Block {
-  v8f p[3];
-  v8f q[4];
-};
-
-[[gnu::always_inline]] inline Block load_block(const float* data) {
-  Block b;
-  for (std::size_t c = 0; c < 3; ++c) b.p[c] = load(data + (kPx + c) * kLanes);
-  for (std::size_t c = 0; c < 4; ++c) b.q[c] = load(data + (kQx + c) * kLanes);
-  return b;
-}
-
-// Bit reinterpretation by memcpy (not std::bit_cast: GCC 12's UBSan reports a
-// false null load for bit_cast of vector types).
-[[gnu::always_inline]] inline v8i bits_of(v8f v) {
-  v8i r;
-  std::memcpy(&r, &v, sizeof r);
-  return r;
-}
-[[gnu::always_inline]] inline v8f float_of(v8i v) {
-  v8f r;
-  std::memcpy(&r, &v, sizeof r);
-  return r;
-}
-[[gnu::always_inline]] inline v8f flip_sign(v8f v, v8i sign) { return float_of(bits_of(v) ^ sign); }
-
-[[gnu::always_inline]] inline v8f dot4(const v8f* a, const v8f* b) {
-  return (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]);
-}
+using motion::detail::Block;
+using motion::detail::Level;
+using motion::detail::v8f;
+using motion::detail::v8i;
 
 // Time blend of one block of one corner motion. Positions: a + alpha (b - a),
-// b first shifted by the corner's cycle displacement in the active lanes when
-// kShift (the wrap interval of a cycle). Orientations: nlerp along the
-// shortest arc,
+// b first shifted by the corner's cycle displacement (`shift`, zero in the
+// padding lanes) when kShift (the wrap interval of a cycle). Orientations:
+// nlerp along the shortest arc,
 //   q = ((1 - alpha) a + alpha s b) / m,   s = sign(a.b),
 // where for unit a, b the length is exactly m = sqrt(1 - x) with
 // x = 2 alpha (1 - alpha) (1 - |a.b|). 1 / m is evaluated as the series
@@ -79,162 +30,100 @@ struct Block {
 // operands of the next pyramid level; the pyramid output is renormalized.
 // At alpha = 0 the result is a, bit for bit.
 template <bool kShift>
-[[gnu::always_inline]] inline Block time_blend(const float* a_data, const float* b_data, v8f alpha,
-                                               v8f one_minus_alpha, v8f blend_k, const v8f* shift) {
-  const Block a = load_block(a_data);
-  Block b = load_block(b_data);
+INTERPOSE_PYRAMID_INLINE Block time_blend(const float* a_data, const float* b_data, v8f alpha, v8f one_minus_alpha,
+                                          v8f blend_k, const v8f* shift) {
+  const Block a = motion::detail::load_block(a_data);
+  Block b = motion::detail::load_block(b_data);
   if constexpr (kShift)
     for (std::size_t c = 0; c < 3; ++c) b.p[c] += shift[c];
   Block out;
   for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
-  const v8f dot = dot4(a.q, b.q);
-  const v8i sign = bits_of(dot) & static_cast<int>(0x80000000u);
-  const v8f x = blend_k * (1.0f - flip_sign(dot, sign));
+  const v8f dot = motion::detail::dot4(a.q, b.q);
+  const v8i sign = motion::detail::sign_bits(dot);
+  const v8f x = blend_k * (1.0f - motion::detail::flip_sign(dot, sign));
   const v8f inv_length = 1.0f + x * (0.5f + x * 0.375f);
   const v8f wa = one_minus_alpha * inv_length;
-  const v8f wb = flip_sign(alpha * inv_length, sign);
+  const v8f wb = motion::detail::flip_sign(alpha * inv_length, sign);
   for (std::size_t c = 0; c < 4; ++c) out.q[c] = wa * a.q[c] + wb * b.q[c];
   return out;
 }
 
-// The pose pyramid's pairwise interpolation, written with the same IEEE
-// operations in the same order as the motion core's (pyramid.cpp: lerp of
-// positions, Estrin evaluation of the series weights in y = |cos th| - 1,
-// shortest-arc sign folded into the upper weight), so a frame at an exact
-// sample time equals PyramidJob on those samples bit for bit (tested). The
-// inputs are time-blended samples of a Database (validated by
-// Database::Create), so the core's raw-corner checks are not repeated.
-constexpr std::size_t kTerms = motion::PyramidWeights::kTerms;
-static_assert(kTerms == 6, "estrin() mirrors the motion core's 6-term series");
-
-struct Level {
-  v8f u;
-  v8f c0[kTerms];
-  v8f c1[kTerms];
+// What one frame needs besides the window: the two samples around the
+// instant and the blend factor between them, broadcast.
+struct TimeBlend {
+  std::size_t offset0 = 0;  // float offset of sample index0 in a corner's motion
+  std::size_t offset1 = 0;  // and of index1
+  v8f alpha;
+  v8f one_minus_alpha;
+  v8f blend_k;  // 2 alpha (1 - alpha)
 };
 
-[[gnu::always_inline]] inline v8f estrin(const v8f* c, v8f y, v8f y2, v8f y4) {
-  const v8f p01 = c[0] + c[1] * y, p23 = c[2] + c[3] * y, p45 = c[4] + c[5] * y;
-  return (p01 + p23 * y2) + p45 * y4;
+// The corner's cycle displacement in the block's active lanes, zero in the
+// padding lanes (they stay neutral).
+INTERPOSE_PYRAMID_INLINE void displacement_rows(const motion::Vec3& d, std::size_t active, v8f* rows) {
+  for (std::size_t c = 0; c < 3; ++c) rows[c] = v8f{};
+  for (std::size_t l = 0; l < active; ++l) rows[0][l] = d.x, rows[1][l] = d.y, rows[2][l] = d.z;
 }
 
-[[gnu::always_inline]] inline Block slerp(const Block& a, const Block& b, const Level& level) {
-  const v8f dot = dot4(a.q, b.q);
-  const v8i sign = bits_of(dot) & static_cast<int>(0x80000000u);
-  const v8f y = flip_sign(dot, sign) - 1.0f;
-  const v8f y2 = y * y, y4 = y2 * y2;
-  const v8f w0 = estrin(level.c0, y, y2, y4);
-  const v8f w1 = flip_sign(estrin(level.c1, y, y2, y4), sign);
-  Block out;
-  for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + level.u * (b.p[c] - a.p[c]);
-  for (std::size_t c = 0; c < 4; ++c) out.q[c] = w0 * a.q[c] + w1 * b.q[c];
-  return out;
-}
-
-[[gnu::always_inline]] inline void finish_store(float* data, const Block& b) {
-  const v8f n2 = dot4(b.q, b.q);
-  v8f norm;
-  for (std::size_t l = 0; l < kLanes; ++l) norm[l] = __builtin_sqrtf(n2[l]);
-  const v8f inv = 1.0f / norm;
-  for (std::size_t c = 0; c < 3; ++c) store(data + (kPx + c) * kLanes, b.p[c]);
-  for (std::size_t c = 0; c < 4; ++c) store(data + (kQx + c) * kLanes, b.q[c] * inv);
-}
-
-// Level 0 of one block: time-blend the two corners of each pair, then
-// interpolate the pair along dimension 0.
+// The motion core's pyramid (detail/pyramid_kernel.h) of one block whose
+// first level time-blends each corner motion, then interpolates each corner
+// pair along dimension 0 with the core's own pairwise interpolation. At an
+// exact sample time (alpha 0) the blend is the identity and the frame equals
+// PyramidJob on those samples bit for bit (tested). The corners are samples
+// of a Database (validated by Database::Create), so the core's raw-corner
+// checks are not repeated.
 template <bool kShift>
-[[gnu::always_inline]] inline void level0(const MotionWindow& window, const Level& level, std::size_t block_offset,
-                                          std::size_t offset0, std::size_t offset1, v8f alpha, v8f one_minus_alpha,
-                                          v8f blend_k, std::size_t active, Block* results) {
-  const std::size_t pairs = window.location.corner_count() / 2;
-  v8f shift[2][3];  // read only when kShift
-  for (std::size_t k = 0; k < pairs; ++k) {
-    if constexpr (kShift) {
-      for (std::size_t side = 0; side < 2; ++side) {
-        const motion::Vec3 d = window.grid->cycle_displacements[window.location.corner_nodes[2 * k + side]];
-        for (v8f& row : shift[side]) row = v8f{};
-        for (std::size_t l = 0; l < active; ++l) shift[side][0][l] = d.x, shift[side][1][l] = d.y, shift[side][2][l] = d.z;
-      }
-    }
+INTERPOSE_PYRAMID_INLINE Block frame_block(const MotionWindow& window, const Level* levels, const TimeBlend& blend,
+                                           std::size_t blk) {
+  const std::size_t block_offset = blk * kBlockFloats;
+  const std::size_t blocks = motion::block_count(window.segment_count);
+  const std::size_t active = blk + 1 == blocks ? window.segment_count - blk * kLanes : kLanes;
+  return motion::detail::reduce_block(window.weights.dimensions, levels, [&](std::size_t k) INTERPOSE_PYRAMID_LAMBDA {
+    v8f shift[2][3];  // read only when kShift
+    if constexpr (kShift)
+      for (std::size_t side = 0; side < 2; ++side)
+        displacement_rows(window.grid->cycle_displacements[window.location.corner_nodes[2 * k + side]], active,
+                          shift[side]);
     const float* a = window.corner_motion[2 * k] + block_offset;
     const float* b = window.corner_motion[2 * k + 1] + block_offset;
-    const Block ta = time_blend<kShift>(a + offset0, a + offset1, alpha, one_minus_alpha, blend_k, shift[0]);
-    const Block tb = time_blend<kShift>(b + offset0, b + offset1, alpha, one_minus_alpha, blend_k, shift[1]);
-    results[k] = slerp(ta, tb, level);
-  }
+    const Block ta = time_blend<kShift>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.one_minus_alpha,
+                                        blend.blend_k, shift[0]);
+    const Block tb = time_blend<kShift>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.one_minus_alpha,
+                                        blend.blend_k, shift[1]);
+    return motion::detail::interpolate(ta, tb, levels[0]);
+  });
 }
 
-// Time blend of every corner, then the pose pyramid, block by block (8
-// segments at a time, so all intermediate data stays in registers or L1).
-// Inlined into entry points for x86-64-v4 (AVX-512VL at 256 bits: 32
-// registers), x86-64-v3 (AVX2) and baseline x86-64, with identical arithmetic.
-[[gnu::always_inline]] inline void synthesize_impl(const MotionWindow& window, double normalized_time,
-                                                   motion::PoseView output) {
+// One frame, block by block (8 segments at a time, so all intermediate data
+// stays in registers or L1). Compiled into one entry point per instruction
+// set (motion::detail::PathEntryPoints), the same paths as PyramidJob.
+INTERPOSE_PYRAMID_INLINE void synthesize_impl(const MotionWindow& window, double normalized_time,
+                                              motion::PoseView output) {
   const motion::MotionGrid& grid = *window.grid;
   const motion::SampleLookup at = motion::lookup_sample(normalized_time, grid.sample_count, grid.sample_policy());
-  const std::size_t floats = window.floats_per_pose;
-  const std::size_t offset0 = at.index0 * floats;
-  const std::size_t offset1 = at.index1 * floats;
+  TimeBlend blend;
+  blend.offset0 = at.index0 * window.floats_per_pose;
+  blend.offset1 = at.index1 * window.floats_per_pose;
+  blend.alpha = motion::detail::splat(at.alpha);
+  blend.one_minus_alpha = motion::detail::splat(1.0f - at.alpha);
+  blend.blend_k = motion::detail::splat(2.0f * at.alpha * (1.0f - at.alpha));
   // The wrap interval of a cycle blends towards sample 0 of the next cycle.
   const bool shift_next = grid.kind == motion::MotionKind::kCycle && at.index1 < at.index0 &&
                           !grid.cycle_displacements.empty();
-  const std::size_t p = window.weights.dimensions;
-  const std::size_t blocks = motion::block_count(window.segment_count);
-  // Weights broadcast once per frame into locals no store can alias.
   Level levels[motion::kMaxGridDimensions];
-  for (std::size_t d = 0; d < p; ++d) {
-    levels[d].u = splat(window.weights.u[d]);
-    for (std::size_t i = 0; i < kTerms; ++i) {
-      levels[d].c0[i] = splat(window.weights.c0[d][i]);
-      levels[d].c1[i] = splat(window.weights.c1[d][i]);
-    }
-  }
-  const v8f alpha = splat(at.alpha);
-  const v8f one_minus_alpha = splat(1.0f - at.alpha);
-  const v8f blend_k = splat(2.0f * at.alpha * (1.0f - at.alpha));
-  Block level[motion::kMaxCorners / 2];
+  motion::detail::broadcast_levels(window.weights, levels);
+  const std::size_t blocks = motion::block_count(window.segment_count);
   for (std::size_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t block_offset = blk * kBlockFloats;
-    const std::size_t active = blk + 1 == blocks ? window.segment_count - blk * kLanes : kLanes;
-    if (shift_next)
-      level0<true>(window, levels[0], block_offset, offset0, offset1, alpha, one_minus_alpha, blend_k, active, level);
-    else
-      level0<false>(window, levels[0], block_offset, offset0, offset1, alpha, one_minus_alpha, blend_k, active, level);
-    std::size_t count = window.location.corner_count() / 2;
-    for (std::size_t d = 1; d < p; ++d, count /= 2)
-      for (std::size_t k = 0; k < count / 2; ++k) level[k] = slerp(level[2 * k], level[2 * k + 1], levels[d]);
-    finish_store(output.data + block_offset, level[0]);
+    Block root = shift_next ? frame_block<true>(window, levels, blend, blk) : frame_block<false>(window, levels, blend, blk);
+    motion::detail::normalize_orientations(root);
+    motion::detail::store_block(output.data + blk * kBlockFloats, root);
   }
 }
 
-[[gnu::target("arch=x86-64-v4")]] void synthesize_x86_64_v4(const MotionWindow& window, double normalized_time,
-                                                              motion::PoseView output) {
-  synthesize_impl(window, normalized_time, output);
-}
-
-[[gnu::target("arch=x86-64-v3")]] void synthesize_x86_64_v3(const MotionWindow& window, double normalized_time,
-                                                              motion::PoseView output) {
-  synthesize_impl(window, normalized_time, output);
-}
-
-void synthesize_baseline(const MotionWindow& window, double normalized_time, motion::PoseView output) {
-  synthesize_impl(window, normalized_time, output);
-}
-
-using SynthesizeFn = void (*)(const MotionWindow&, double, motion::PoseView);
-
-// Chosen once per process from the CPU's features.
-SynthesizeFn dispatched_synthesize() {
-  static const SynthesizeFn fn = [] {
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("x86-64-v4")) return &synthesize_x86_64_v4;
-    return __builtin_cpu_supports("x86-64-v3") ? &synthesize_x86_64_v3 : &synthesize_baseline;
-  }();
-  return fn;
-}
+using SynthesisEntryPoints = motion::detail::PathEntryPoints<&synthesize_impl>;
 
 void synthesize(const MotionWindow& window, double normalized_time, motion::PoseView output) {
-  dispatched_synthesize()(window, normalized_time, output);
+  SynthesisEntryPoints::dispatched()(window, normalized_time, output);
 }
 
 JobStatus validate_window(const MotionWindow* window) {
@@ -289,17 +178,9 @@ JobStatus MotionPhaseJob::Run() const {
 
 JobStatus run_motion_frame_on_path_for_testing(const MotionFrameJob& job, SynthesisPath path) {
   if (const JobStatus s = job.Validate(); !s) return s;
-  __builtin_cpu_init();
-  SynthesizeFn fn = &synthesize_baseline;
-  if (path == SynthesisPath::kX86_64_V3) {
-    if (!__builtin_cpu_supports("x86-64-v3")) return JobStatus::Fail("synthesis: this CPU lacks x86-64-v3");
-    fn = &synthesize_x86_64_v3;
-  } else if (path == SynthesisPath::kX86_64_V4) {
-    if (!__builtin_cpu_supports("x86-64-v4")) return JobStatus::Fail("synthesis: this CPU lacks x86-64-v4");
-    fn = &synthesize_x86_64_v4;
-  }
+  if (!motion::pyramid_path_supported(path)) return JobStatus::Fail("synthesis: this CPU cannot run the requested code path");
   const double normalized = job.window->duration > 0.0f ? job.time_seconds / job.window->duration : 0.0;
-  fn(*job.window, normalized, job.output);
+  SynthesisEntryPoints::for_path(path)(*job.window, normalized, job.output);
   return JobStatus::Ok();
 }
 

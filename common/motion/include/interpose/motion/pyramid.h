@@ -21,7 +21,10 @@
 // (no FMA) and no approximate reciprocals, each lane through the same
 // operations in the same order, so every build and every dispatch path
 // (AVX-512VL, AVX2 or baseline SSE2) gives bit-identical output: clients on
-// different machines synthesize the same pose.
+// different machines synthesize the same pose. The block-level arithmetic and
+// the dispatch live in detail/pyramid_kernel.h (internal), which the runtime
+// motion synthesis (common/synthesis) reuses, so both compute the pyramid with
+// the same code.
 
 #include <array>
 #include <cstdint>

@@ -11,7 +11,8 @@
 //
 // Evaluation order (why it meets the speed target): time is interpolated
 // first, per corner, then the 2^p corners go through the motion core's pose
-// pyramid (PyramidJob). The time blend is a normalized lerp (nlerp) of the two
+// pyramid (PyramidJob's own kernel, motion/detail/pyramid_kernel.h, with the
+// time blend fused into its first level). The time blend is a normalized lerp (nlerp) of the two
 // neighbouring samples of the same corner motion, with the shortest-arc sign
 // rule; positions are lerped. Neighbouring samples are close in time, so the
 // nlerp differs from slerp by a tiny angle: for samples theta apart (rotation
@@ -31,7 +32,7 @@
 // displacement accumulated over completed cycles.
 //
 // Determinism: only IEEE add/sub/mul/div/sqrt in a fixed order (FP
-// contraction is off project-wide; no rsqrt, no FMA), on both dispatch paths
+// contraction is off project-wide; no rsqrt, no FMA), on every dispatch path
 // (AVX-512VL, AVX2 and baseline): every client computes bit-identical poses from the
 // same database, parameters and time. MotionClipJob frame k is bit-identical
 // to MotionFrameJob at time start_seconds + k / frame_rate_hz.
@@ -42,6 +43,7 @@
 #include <span>
 
 #include "interpose/motion/pose.h"
+#include "interpose/motion/pyramid.h"
 #include "interpose/synthesis/motion_window.h"
 
 namespace interpose::synthesis {
@@ -96,9 +98,10 @@ struct MotionClipJob {
 };
 
 // The frame job forced onto one instruction-set path (Run picks the best the
-// CPU has: x86-64-v4, then v3, then baseline). Fails when the CPU lacks the
-// path. Tests assert every path is bit-identical.
-enum class SynthesisPath { kBaseline, kX86_64_V3, kX86_64_V4 };
+// CPU has: x86-64-v4, then v3, then baseline; the motion core's pyramid
+// kernel and dispatch, so the same path as PyramidJob). Fails when the CPU
+// lacks the path. Tests assert every path is bit-identical.
+using SynthesisPath = motion::PyramidPath;
 JobStatus run_motion_frame_on_path_for_testing(const MotionFrameJob& job, SynthesisPath path);
 
 }  // namespace interpose::synthesis
