@@ -5,3 +5,9 @@ interpose_add_test(interpose_actions_tests
 interpose_add_test(interpose_actions_alloc_tests
   SOURCES allocation_test.cpp
   LIBS interpose::actions interpose::actions_builder interpose::reach_builder interpose::writing)
+# The command-line tool end to end: synth reach|helix|write, figures motions.
+if(TARGET interpose)
+  interpose_add_test(interpose_actions_cli_tests SOURCES actions_cli_test.cpp LIBS GTest::gmock LABEL integration)
+  add_dependencies(interpose_actions_cli_tests interpose)
+  target_compile_definitions(interpose_actions_cli_tests PRIVATE INTERPOSE_CLI_PATH="$<TARGET_FILE:interpose>")
+endif()
