@@ -15,3 +15,10 @@ target_link_libraries(interpose_server PUBLIC interpose::wire interpose::motion 
 
 add_executable(interpose-server src/main.cpp)
 target_link_libraries(interpose-server PRIVATE interpose::server Boost::program_options)
+# The embedded default database (common/catalog, offline builder code) is what
+# the server serves unless given a file; only the executable links it, the
+# server library never depends on builders. Without it: the demo database.
+if(TARGET interpose::catalog)
+  target_link_libraries(interpose-server PRIVATE interpose::catalog)
+  target_compile_definitions(interpose-server PRIVATE INTERPOSE_HAVE_CATALOG=1)
+endif()

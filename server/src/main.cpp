@@ -12,6 +12,9 @@
 #include <spdlog/spdlog.h>
 
 #include "interpose/server/demo_database.h"
+#if INTERPOSE_HAVE_CATALOG
+#include "interpose/catalog/default_database.h"
+#endif
 #include "interpose/server/server.h"
 
 namespace po = boost::program_options;
@@ -27,7 +30,7 @@ int main(int argc, char** argv) {
       ("address", po::value(&config.address)->default_value(config.address), "listen address")
       ("port", po::value(&config.port)->default_value(7450), "listen port (0: ephemeral)")
       ("threads", po::value(&config.threads)->default_value(config.threads), "io threads")
-      ("database", po::value(&database_file), "serialized database file (default: the built-in demo database)")
+      ("database", po::value(&database_file), "serialized database file (default: the embedded default database)")
       ("export-database", po::value(&export_file), "write the database that would be served to FILE and exit")
       ("max-clients", po::value(&config.max_clients)->default_value(config.max_clients), "connection limit")
       ("max-frame-bytes", po::value(&config.max_frame_bytes)->default_value(config.max_frame_bytes), "largest incoming frame")
@@ -64,9 +67,20 @@ int main(int argc, char** argv) {
   std::string error;
   std::shared_ptr<const server::DistributedDatabase> database;
   if (database_file.empty()) {
+#if INTERPOSE_HAVE_CATALOG
+    catalog::DefaultDatabaseReport built;
+    auto embedded = catalog::build_default_database(&built, &error);
+    if (embedded) {
+      spdlog::info("event=database_built name=default seconds={:.3f}", built.build_seconds);
+      database = server::DistributedDatabase::Create(std::move(*embedded),
+                                                     {"default", "embedded default database (common/catalog)", "interpose-server"},
+                                                     config.database_chunk_bytes, &error);
+    }
+#else
     database = server::DistributedDatabase::Create(server::make_demo_database(),
                                                    {"demo", "built-in synthetic tracker-figure database", "interpose-server"},
                                                    config.database_chunk_bytes, &error);
+#endif
   } else {
     std::ifstream in(database_file, std::ios::binary);
     if (!in) {
