@@ -16,36 +16,54 @@ using motion::detail::Level;
 using motion::detail::v8f;
 using motion::detail::v8i;
 
-// Time blend of one block of one corner motion. Positions: a + alpha (b - a),
-// b first shifted by the corner's cycle displacement (`shift`, zero in the
-// padding lanes) when kShift (the wrap interval of a cycle). Orientations:
-// nlerp along the shortest arc,
-//   q = ((1 - alpha) a + alpha s b) / m,   s = sign(a.b),
-// where for unit a, b the length is exactly m = sqrt(1 - x) with
-// x = 2 alpha (1 - alpha) (1 - |a.b|). 1 / m is evaluated as the series
-// 1 + x / 2 + 3 x^2 / 8 (truncation error 5 x^3 / 16 + ...): neighbouring
-// samples are close, so x is small (x <= 0.017 for samples 30 degrees apart,
-// length error 2e-6), and it costs three multiplies and adds instead of a
-// square root and a division. Whatever length error remains only scales the
-// operands of the next pyramid level; the pyramid output is renormalized.
-// At alpha = 0 the result is a, bit for bit.
+// Time blend of one block of one corner motion, left unnormalized for the
+// first pyramid level to absorb. Positions: a + alpha (b - a), b first
+// shifted by the corner's cycle displacement (`shift`, zero in the padding
+// lanes) when kShift (the wrap interval of a cycle). Orientations: nlerp
+// along the shortest arc,
+//   q = n / m,   n = a + alpha (s b - a),   s = sign(a.b),
+// returned as n and inv_length ~ 1 / m. For unit a, b the length is exactly
+// m = sqrt(1 - x) with x = 2 alpha (1 - alpha) (1 - |a.b|); 1 / m is the
+// series 1 + x / 2 + 3 x^2 / 8 (truncation error 5 x^3 / 16 + ...):
+// neighbouring samples are close, so x is small (x <= 0.017 for samples 30
+// degrees apart, length error 2e-6), and it costs three multiplies and adds
+// instead of a square root and a division. Whatever length error remains only
+// scales the operands of the next pyramid level; the pyramid output is
+// renormalized. At alpha = 0, n is a and inv_length 1, bit for bit.
+struct BlendedCorner {
+  Block n;
+  v8f inv_length;
+};
+
 template <bool kShift>
-INTERPOSE_PYRAMID_INLINE Block time_blend(const float* a_data, const float* b_data, v8f alpha, v8f one_minus_alpha,
-                                          v8f blend_k, const v8f* shift) {
+INTERPOSE_PYRAMID_INLINE BlendedCorner time_blend(const float* a_data, const float* b_data, v8f alpha, v8f blend_k,
+                                                  const v8f* shift) {
   const Block a = motion::detail::load_block(a_data);
   Block b = motion::detail::load_block(b_data);
   if constexpr (kShift)
     for (std::size_t c = 0; c < 3; ++c) b.p[c] += shift[c];
-  Block out;
-  for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
+  BlendedCorner out;
+  for (std::size_t c = 0; c < 3; ++c) out.n.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
   const v8f dot = motion::detail::dot4(a.q, b.q);
   const v8i sign = motion::detail::sign_bits(dot);
+  for (std::size_t c = 0; c < 4; ++c) out.n.q[c] = a.q[c] + alpha * (motion::detail::flip_sign(b.q[c], sign) - a.q[c]);
   const v8f x = blend_k * (1.0f - motion::detail::flip_sign(dot, sign));
-  const v8f inv_length = 1.0f + x * (0.5f + x * 0.375f);
-  const v8f wa = one_minus_alpha * inv_length;
-  const v8f wb = motion::detail::flip_sign(alpha * inv_length, sign);
-  for (std::size_t c = 0; c < 4; ++c) out.q[c] = wa * a.q[c] + wb * b.q[c];
+  out.inv_length = 1.0f + x * (0.5f + x * 0.375f);
   return out;
+}
+
+// The motion core's pairwise interpolation (slerp_weights + combine) of two
+// time-blended corners, their normalization folded in: the operands are
+// n_a / m_a and n_b / m_b, so their dot product is (n_a . n_b) / (m_a m_b)
+// and the weights w0 / m_a, w1 / m_b apply to n_a, n_b. Two multiplies per
+// corner instead of scaling its four components. At alpha = 0 (both
+// inv_length exactly 1) this is the core's interpolate() bit for bit.
+INTERPOSE_PYRAMID_INLINE Block interpolate_blended(const BlendedCorner& a, const BlendedCorner& b, const Level& level) {
+  const v8f dot = motion::detail::dot4(a.n.q, b.n.q) * (a.inv_length * b.inv_length);
+  motion::detail::SlerpWeights w = motion::detail::slerp_weights(dot, level);
+  w.w0 = w.w0 * a.inv_length;
+  w.w1 = w.w1 * b.inv_length;
+  return motion::detail::combine(a.n, b.n, w, level);
 }
 
 // What one frame needs besides the window: the two samples around the
@@ -54,7 +72,6 @@ struct TimeBlend {
   std::size_t offset0 = 0;  // float offset of sample index0 in a corner's motion
   std::size_t offset1 = 0;  // and of index1
   v8f alpha;
-  v8f one_minus_alpha;
   v8f blend_k;  // 2 alpha (1 - alpha)
 };
 
@@ -67,7 +84,7 @@ INTERPOSE_PYRAMID_INLINE void displacement_rows(const motion::Vec3& d, std::size
 
 // The motion core's pyramid (detail/pyramid_kernel.h) of one block whose
 // first level time-blends each corner motion, then interpolates each corner
-// pair along dimension 0 with the core's own pairwise interpolation. At an
+// pair along dimension 0 with the core's pairwise arithmetic. At an
 // exact sample time (alpha 0) the blend is the identity and the frame equals
 // PyramidJob on those samples bit for bit (tested). The corners are samples
 // of a Database (validated by Database::Create), so the core's raw-corner
@@ -86,11 +103,9 @@ INTERPOSE_PYRAMID_INLINE Block frame_block(const MotionWindow& window, const Lev
                           shift[side]);
     const float* a = window.corner_motion[2 * k] + block_offset;
     const float* b = window.corner_motion[2 * k + 1] + block_offset;
-    const Block ta = time_blend<kShift>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.one_minus_alpha,
-                                        blend.blend_k, shift[0]);
-    const Block tb = time_blend<kShift>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.one_minus_alpha,
-                                        blend.blend_k, shift[1]);
-    return motion::detail::interpolate(ta, tb, levels[0]);
+    const BlendedCorner ta = time_blend<kShift>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.blend_k, shift[0]);
+    const BlendedCorner tb = time_blend<kShift>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.blend_k, shift[1]);
+    return interpolate_blended(ta, tb, levels[0]);
   });
 }
 
@@ -105,7 +120,6 @@ INTERPOSE_PYRAMID_INLINE void synthesize_impl(const MotionWindow& window, double
   blend.offset0 = at.index0 * window.floats_per_pose;
   blend.offset1 = at.index1 * window.floats_per_pose;
   blend.alpha = motion::detail::splat(at.alpha);
-  blend.one_minus_alpha = motion::detail::splat(1.0f - at.alpha);
   blend.blend_k = motion::detail::splat(2.0f * at.alpha * (1.0f - at.alpha));
   // The wrap interval of a cycle blends towards sample 0 of the next cycle.
   const bool shift_next = grid.kind == motion::MotionKind::kCycle && at.index1 < at.index0 &&
