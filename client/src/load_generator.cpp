@@ -5,6 +5,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <functional>
 #include <limits>
@@ -114,8 +115,14 @@ LoadReport run_load(const LoadOptions& options) {
       const float a[1] = {std::uniform_real_distribution<float>(10.0f, 60.0f)(bot.rng)};
       *update.mutable_generic() = *wire::make_generic(1, a, &error);
     } else {
-      std::uniform_real_distribution<float> x(-0.6f, 0.0f), y(0.8f, 1.6f), z(0.1f, 0.6f);
-      *update.mutable_reach_pose() = *wire::make_reach_pose({x(bot.rng), y(bot.rng), z(bot.rng)}, &error);
+      // Targets inside the served database's reach grid (no clamping).
+      using Uniform = std::uniform_real_distribution<float>;
+      std::array<Uniform, 3> axis{Uniform(-0.6f, 0.0f), Uniform(0.8f, 1.6f), Uniform(0.1f, 0.6f)};
+      const motion::Database* db = bot.client ? bot.client->database() : nullptr;
+      if (const motion::MotionGrid* g = db ? db->find_grid(wire::kReachGridName) : nullptr; g && g->grid.dimensions() == 3)
+        for (std::size_t d = 0; d < 3; ++d) axis[d] = Uniform(g->grid.axis(d).origin, g->grid.axis(d).last());
+      *update.mutable_reach_pose() =
+          *wire::make_reach_pose({axis[0](bot.rng), axis[1](bot.rng), axis[2](bot.rng)}, &error);
     }
     return update;
   };
