@@ -35,6 +35,9 @@ std::optional<Database> Database::Create(Skeleton skeleton, std::vector<MotionGr
     if (!m.key_times.empty() && m.key_times.size() != nodes) return fail(where + "key_times must be empty or one per node");
     if (!m.cycle_displacements.empty() && m.cycle_displacements.size() != nodes)
       return fail(where + "cycle_displacements must be empty or one per node");
+    if (!m.cycle_rotations.empty() && m.cycle_rotations.size() != nodes)
+      return fail(where + "cycle_rotations must be empty or one per node (has " +
+                  std::to_string(m.cycle_rotations.size()) + ", nodes " + std::to_string(nodes) + ")");
     const std::size_t expected = nodes * m.sample_count * floats;
     if (m.poses.size() != expected)
       return fail(where + "has " + std::to_string(m.poses.size()) + " pose floats, expected " +
@@ -47,6 +50,8 @@ std::optional<Database> Database::Create(Skeleton skeleton, std::vector<MotionGr
         return fail(where + "node " + std::to_string(n) + ": key time outside [0, 1]");
       if (!m.cycle_displacements.empty() && !is_finite(m.cycle_displacements[n]))
         return fail(where + "node " + std::to_string(n) + ": cycle displacement not finite");
+      if (!m.cycle_rotations.empty() && !is_unit(m.cycle_rotations[n]))
+        return fail(where + "node " + std::to_string(n) + ": cycle rotation is not a unit quaternion");
       for (std::uint32_t s = 0; s < m.sample_count; ++s) {
         const PoseConstView pose{m.poses.data() + (n * m.sample_count + s) * floats, segments};
         std::size_t bad = 0;
@@ -80,7 +85,7 @@ std::size_t Database::payload_bytes() const {
   std::size_t bytes = 0;
   for (const MotionGrid& m : grids_)
     bytes += sizeof(float) * (m.poses.size() + m.durations.size() + m.key_times.size()) +
-             sizeof(Vec3) * m.cycle_displacements.size();
+             sizeof(Vec3) * m.cycle_displacements.size() + sizeof(Quat) * m.cycle_rotations.size();
   return bytes;
 }
 

@@ -22,6 +22,43 @@ double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
+// The rigid motion that takes the cycle's start to its end (the pose one
+// cycle earlier to the pose now): a shift by the displacement for a straight
+// cycle, else the heading change about the root's start position.
+struct NextCycleMap {
+  bool turning = false;
+  Vec3 displacement{0.0f};
+  Quat turn{1.0f, 0.0f, 0.0f, 0.0f};
+  Vec3 pivot{0.0f};   // root position at the cycle start
+  Vec3 target{0.0f};  // and at its end
+
+  Vec3 point(const Vec3& p) const { return turning ? turn * (p - pivot) + target : p + displacement; }
+  Vec3 vector(const Vec3& v) const { return turning ? turn * v : v; }
+  Quat orientation(const Quat& q) const { return turning ? turn * q : q; }
+};
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap_angle(double a) {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a < -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+// Heading (yaw about +y, radians; 0 facing +z, + towards +x) of the root
+// segment's forward axis (local +z; local +x if +z is near vertical).
+double root_heading(PoseConstView pose) {
+  const Quat q = pose.orientation(0);
+  Vec3 f = q * Vec3(0.0f, 0.0f, 1.0f);
+  if (std::hypot(f.x, f.z) < 0.2f) {
+    const Vec3 side = q * Vec3(1.0f, 0.0f, 0.0f);
+    f = Vec3(-side.z, 0.0f, side.x);  // +x rotated by -90 degrees about +y is +z
+  }
+  return std::atan2(static_cast<double>(f.x), static_cast<double>(f.z));
+}
+
+Quat yaw(double angle) { return glm::angleAxis(static_cast<float>(angle), Vec3(0.0f, 1.0f, 0.0f)); }
+
 struct Cut {
   double start = 0.0;
   double end = 0.0;
@@ -73,31 +110,33 @@ bool find_cut(const motion::Skeleton& skeleton, const Clip& clip, const CycleOpt
   return true;
 }
 
-void blended_pose(const Clip& clip, double t, double end, double period, double window, const Vec3& displacement,
+void blended_pose(const Clip& clip, double t, double end, double period, double window, const NextCycleMap& next,
                   PoseView out, PoseView scratch) {
   sample_clip(clip, t, out);
   if (t <= end - window) return;
   const auto s = static_cast<float>(smoothstep((t - (end - window)) / window));
   sample_clip(clip, t - period, scratch);
   for (std::size_t seg = 0; seg < clip.segment_count; ++seg) {
-    out.set_position(seg, motion::lerp(out.position(seg), scratch.position(seg) + displacement, s));
-    out.set_orientation(seg, motion::slerp(out.orientation(seg), scratch.orientation(seg), s));
+    out.set_position(seg, motion::lerp(out.position(seg), next.point(scratch.position(seg)), s));
+    out.set_orientation(seg, motion::slerp(out.orientation(seg), next.orientation(scratch.orientation(seg)), s));
   }
 }
 
-double max_position_difference(PoseConstView a, PoseConstView b, const Vec3& shift_b) {
+// Largest over segments of |a - next(b)|.
+double max_position_difference(PoseConstView a, PoseConstView b, const NextCycleMap& next) {
   double worst = 0.0;
   for (std::size_t s = 0; s < a.segment_count; ++s)
-    worst = std::max<double>(worst, glm::length(a.position(s) - (b.position(s) + shift_b)));
+    worst = std::max<double>(worst, glm::length(a.position(s) - next.point(b.position(s))));
   return worst;
 }
 
-// Largest over segments of |(a1 - a0) - (b1 - b0)| / dt: the velocity jump between two steps.
-double max_velocity_jump(PoseConstView a0, PoseConstView a1, PoseConstView b0, PoseConstView b1, double dt) {
+// Largest over segments of |(a1 - a0) - next(b1 - b0)| / dt: the velocity jump between two steps.
+double max_velocity_jump(PoseConstView a0, PoseConstView a1, PoseConstView b0, PoseConstView b1, double dt,
+                         const NextCycleMap& next) {
   double worst = 0.0;
   for (std::size_t s = 0; s < a0.segment_count; ++s) {
     const Vec3 va = a1.position(s) - a0.position(s);
-    const Vec3 vb = b1.position(s) - b0.position(s);
+    const Vec3 vb = next.vector(b1.position(s) - b0.position(s));
     worst = std::max<double>(worst, glm::length(va - vb) / dt);
   }
   return worst;
@@ -148,6 +187,17 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   sample_clip(clip, cut.start, start_pose.view());
   sample_clip(clip, cut.end, end_pose.view());
   const Vec3 displacement = end_pose.position(0) - start_pose.position(0);
+  const double start_heading = root_heading(start_pose);
+  double turn = wrap_angle(root_heading(end_pose) - start_heading);
+  if (!(std::fabs(turn) * 180.0 / kPi >= options.straight_turn_deg)) turn = 0.0;
+  NextCycleMap next;
+  next.displacement = displacement;
+  if (turn != 0.0) {
+    next.turning = true;
+    next.turn = yaw(turn);
+    next.pivot = start_pose.position(0);
+    next.target = end_pose.position(0);
+  }
 
   CycleMotion result;
   result.sample_count = n;
@@ -155,7 +205,7 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   result.displacement = displacement;
   result.poses.assign(static_cast<std::size_t>(n) * floats, 0.0f);
   for (std::uint32_t k = 0; k < n; ++k)
-    blended_pose(clip, cut.start + period * k / n, cut.end, period, window, displacement,
+    blended_pose(clip, cut.start + period * k / n, cut.end, period, window, next,
                  {result.poses.data() + k * floats, segments}, scratch.view());
 
   CycleReport& r = result.report;
@@ -166,6 +216,7 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   r.end = cut.end;
   r.duration = period;
   r.displacement = displacement;
+  r.turn_deg = turn * 180.0 / kPi;
   for (double t : cut.right)
     if (t > cut.start && t < cut.end) r.right_touchdown_phase = (t - cut.start) / period;
   // Seam. Position: the end against the start shifted by the displacement.
@@ -176,17 +227,17 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   motion::Pose before_end(segments), before_start(segments);
   sample_clip(clip, cut.end - dt, before_end.view());
   sample_clip(clip, cut.start - dt, before_start.view());
-  r.seam_position_before = max_position_difference(end_pose, start_pose, displacement);
-  r.seam_velocity_before = max_velocity_jump(before_end, end_pose, before_start, start_pose, dt);
+  r.seam_position_before = max_position_difference(end_pose, start_pose, next);
+  r.seam_velocity_before = max_velocity_jump(before_end, end_pose, before_start, start_pose, dt, next);
   motion::Pose blended_end(segments);
-  blended_pose(clip, cut.end, cut.end, period, window, displacement, blended_end.view(), scratch.view());
+  blended_pose(clip, cut.end, cut.end, period, window, next, blended_end.view(), scratch.view());
   const PoseConstView s0{result.poses.data(), segments};
   const PoseConstView last{result.poses.data() + (n - 1) * floats, segments};
-  r.seam_position_after = max_position_difference(blended_end, s0, displacement);
+  r.seam_position_after = max_position_difference(blended_end, s0, next);
   double worst = 0.0;
   for (std::size_t s = 0; s < segments; ++s) {
-    const Vec3 into_seam = s0.position(s) + displacement - last.position(s);
-    const Vec3 into_start = start_pose.position(s) - before_start.position(s);
+    const Vec3 into_seam = next.point(s0.position(s)) - last.position(s);
+    const Vec3 into_start = next.vector(start_pose.position(s) - before_start.position(s));
     worst = std::max<double>(worst, glm::length(into_seam - into_start) / dt);
   }
   r.seam_velocity_after = worst;
@@ -196,10 +247,25 @@ std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Cli
   const auto right = find_body_point(skeleton, options.right_foot, nullptr);
   const float ground = std::min(point_at(s0, *left).y, point_at(s0, *right).y);
   const Vec3 origin(s0.position(0).x, ground, s0.position(0).z);
+  result.heading_relative = options.heading_relative || next.turning;
+  if (!result.heading_relative) {
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const PoseView pose{result.poses.data() + k * floats, segments};
+      for (std::size_t s = 0; s < segments; ++s) pose.set_position(s, pose.position(s) - origin);
+    }
+    return result;
+  }
+  // And relative to the start heading: the cycle starts facing +z.
+  const Quat unturn = yaw(-start_heading);
   for (std::uint32_t k = 0; k < n; ++k) {
     const PoseView pose{result.poses.data() + k * floats, segments};
-    for (std::size_t s = 0; s < segments; ++s) pose.set_position(s, pose.position(s) - origin);
+    for (std::size_t s = 0; s < segments; ++s) {
+      pose.set_position(s, unturn * (pose.position(s) - origin));
+      pose.set_orientation(s, motion::normalize_or_identity(unturn * pose.orientation(s)));
+    }
   }
+  result.displacement = unturn * displacement;
+  result.rotation = next.turn;
   return result;
 }
 
@@ -284,14 +350,24 @@ std::optional<motion::MotionGrid> build_gait_grid(const motion::Skeleton& skelet
       n = std::max(n, cycle->sample_count);
     }
   }
-  // Pass 2: every cycle at n samples.
+  // Pass 2: every cycle at n samples; if any turns, every one relative to its
+  // start heading (one frame convention for all nodes).
   std::vector<CycleMotion> cycles;
-  for (std::size_t i = 0; i < examples.size(); ++i) {
-    std::string why;
-    auto cycle = cut_cycle(skeleton, *examples[i].clip, options.cycle, n, &why);
-    if (!cycle) return failed("example " + std::to_string(i) + ": " + why);
-    cycles.push_back(std::move(*cycle));
+  CycleOptions cycle_options = options.cycle;
+  for (int pass = 0; pass < 2; ++pass) {
+    cycles.clear();
+    bool any_turns = false;
+    for (std::size_t i = 0; i < examples.size(); ++i) {
+      std::string why;
+      auto cycle = cut_cycle(skeleton, *examples[i].clip, cycle_options, n, &why);
+      if (!cycle) return failed("example " + std::to_string(i) + ": " + why);
+      any_turns = any_turns || cycle->report.turn_deg != 0.0;
+      cycles.push_back(std::move(*cycle));
+    }
+    if (!any_turns || cycle_options.heading_relative) break;
+    cycle_options.heading_relative = true;
   }
+  const bool turning = cycle_options.heading_relative;
   // Regular grid over [min, max]; node values computed as RegularGrid does.
   const std::uint32_t nodes = options.grid_nodes ? options.grid_nodes : static_cast<std::uint32_t>(examples.size());
   if (nodes < 2) return failed("a grid needs at least 2 nodes");
@@ -319,6 +395,8 @@ std::optional<motion::MotionGrid> build_gait_grid(const motion::Skeleton& skelet
     const float u = std::clamp((v - pa) / (pb - pa), 0.0f, 1.0f);
     out.durations.push_back((1.0f - u) * a.duration + u * b.duration);
     out.cycle_displacements.push_back((1.0f - u) * a.displacement + u * b.displacement);
+    if (turning)
+      out.cycle_rotations.push_back(u == 0.0f ? a.rotation : u == 1.0f ? b.rotation : motion::slerp(a.rotation, b.rotation, u));
     float* node_poses = out.poses.data() + static_cast<std::size_t>(j) * n * floats;
     if (u == 0.0f || u == 1.0f) {
       const CycleMotion& src = u == 0.0f ? a : b;

@@ -35,13 +35,41 @@ struct BlendedCorner {
   v8f inv_length;
 };
 
-template <bool kShift>
+// The next cycle's start as seen from this cycle (the wrap interval's second
+// sample): rotation rows x, y, z, w (identity in the padding lanes, read only
+// when the grid has cycle rotations) and displacement rows (zero there).
+struct NextCycle {
+  v8f rotation[4];
+  v8f displacement[3];
+};
+
+// b <- r * b + d: positions rotated (v + w t + r x t, t = 2 r x v) then
+// displaced, orientations premultiplied by r.
+INTERPOSE_PYRAMID_INLINE void rotate_block(const v8f* r, Block& b) {
+  const v8f* v = b.p;
+  const v8f t0 = 2.0f * (r[1] * v[2] - r[2] * v[1]);
+  const v8f t1 = 2.0f * (r[2] * v[0] - r[0] * v[2]);
+  const v8f t2 = 2.0f * (r[0] * v[1] - r[1] * v[0]);
+  const v8f p0 = v[0] + r[3] * t0 + (r[1] * t2 - r[2] * t1);
+  const v8f p1 = v[1] + r[3] * t1 + (r[2] * t0 - r[0] * t2);
+  const v8f p2 = v[2] + r[3] * t2 + (r[0] * t1 - r[1] * t0);
+  const v8f* q = b.q;
+  const v8f qx = r[3] * q[0] + r[0] * q[3] + r[1] * q[2] - r[2] * q[1];
+  const v8f qy = r[3] * q[1] - r[0] * q[2] + r[1] * q[3] + r[2] * q[0];
+  const v8f qz = r[3] * q[2] + r[0] * q[1] - r[1] * q[0] + r[2] * q[3];
+  const v8f qw = r[3] * q[3] - r[0] * q[0] - r[1] * q[1] - r[2] * q[2];
+  b.p[0] = p0, b.p[1] = p1, b.p[2] = p2;
+  b.q[0] = qx, b.q[1] = qy, b.q[2] = qz, b.q[3] = qw;
+}
+
+template <bool kShift, bool kRotate>
 INTERPOSE_PYRAMID_INLINE BlendedCorner time_blend(const float* a_data, const float* b_data, v8f alpha, v8f blend_k,
-                                                  const v8f* shift) {
+                                                  const NextCycle& next) {
   const Block a = motion::detail::load_block(a_data);
   Block b = motion::detail::load_block(b_data);
+  if constexpr (kRotate) rotate_block(next.rotation, b);
   if constexpr (kShift)
-    for (std::size_t c = 0; c < 3; ++c) b.p[c] += shift[c];
+    for (std::size_t c = 0; c < 3; ++c) b.p[c] += next.displacement[c];
   BlendedCorner out;
   for (std::size_t c = 0; c < 3; ++c) out.n.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
   const v8f dot = motion::detail::dot4(a.q, b.q);
@@ -75,11 +103,22 @@ struct TimeBlend {
   v8f blend_k;  // 2 alpha (1 - alpha)
 };
 
-// The corner's cycle displacement in the block's active lanes, zero in the
-// padding lanes (they stay neutral).
-INTERPOSE_PYRAMID_INLINE void displacement_rows(const motion::Vec3& d, std::size_t active, v8f* rows) {
-  for (std::size_t c = 0; c < 3; ++c) rows[c] = v8f{};
-  for (std::size_t l = 0; l < active; ++l) rows[0][l] = d.x, rows[1][l] = d.y, rows[2][l] = d.z;
+// The corner's next-cycle transform in the block's active lanes; the padding
+// lanes get the identity (they stay neutral).
+template <bool kRotate>
+INTERPOSE_PYRAMID_INLINE void next_cycle_rows(const motion::MotionGrid& grid, std::uint32_t node, std::size_t active,
+                                              NextCycle& next) {
+  const motion::Vec3 d = grid.cycle_displacements.empty() ? motion::Vec3(0.0f) : grid.cycle_displacements[node];
+  for (std::size_t c = 0; c < 3; ++c) next.displacement[c] = v8f{};
+  for (std::size_t l = 0; l < active; ++l)
+    next.displacement[0][l] = d.x, next.displacement[1][l] = d.y, next.displacement[2][l] = d.z;
+  if constexpr (kRotate) {
+    const motion::Quat r = grid.cycle_rotations[node];
+    for (std::size_t c = 0; c < 3; ++c) next.rotation[c] = v8f{};
+    next.rotation[3] = motion::detail::splat(1.0f);
+    for (std::size_t l = 0; l < active; ++l)
+      next.rotation[0][l] = r.x, next.rotation[1][l] = r.y, next.rotation[2][l] = r.z, next.rotation[3][l] = r.w;
+  }
 }
 
 // The motion core's pyramid (detail/pyramid_kernel.h) of one block whose
@@ -89,22 +128,23 @@ INTERPOSE_PYRAMID_INLINE void displacement_rows(const motion::Vec3& d, std::size
 // PyramidJob on those samples bit for bit (tested). The corners are samples
 // of a Database (validated by Database::Create), so the core's raw-corner
 // checks are not repeated.
-template <bool kShift>
+template <bool kShift, bool kRotate>
 INTERPOSE_PYRAMID_INLINE Block frame_block(const MotionWindow& window, const Level* levels, const TimeBlend& blend,
                                            std::size_t blk) {
   const std::size_t block_offset = blk * kBlockFloats;
   const std::size_t blocks = motion::block_count(window.segment_count);
   const std::size_t active = blk + 1 == blocks ? window.segment_count - blk * kLanes : kLanes;
   return motion::detail::reduce_block(window.weights.dimensions, levels, [&](std::size_t k) INTERPOSE_PYRAMID_LAMBDA {
-    v8f shift[2][3];  // read only when kShift
+    NextCycle next[2];  // read only when kShift
     if constexpr (kShift)
       for (std::size_t side = 0; side < 2; ++side)
-        displacement_rows(window.grid->cycle_displacements[window.location.corner_nodes[2 * k + side]], active,
-                          shift[side]);
+        next_cycle_rows<kRotate>(*window.grid, window.location.corner_nodes[2 * k + side], active, next[side]);
     const float* a = window.corner_motion[2 * k] + block_offset;
     const float* b = window.corner_motion[2 * k + 1] + block_offset;
-    const BlendedCorner ta = time_blend<kShift>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.blend_k, shift[0]);
-    const BlendedCorner tb = time_blend<kShift>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.blend_k, shift[1]);
+    const BlendedCorner ta =
+        time_blend<kShift, kRotate>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.blend_k, next[0]);
+    const BlendedCorner tb =
+        time_blend<kShift, kRotate>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.blend_k, next[1]);
     return interpolate_blended(ta, tb, levels[0]);
   });
 }
@@ -123,12 +163,15 @@ INTERPOSE_PYRAMID_INLINE void synthesize_impl(const MotionWindow& window, double
   blend.blend_k = motion::detail::splat(2.0f * at.alpha * (1.0f - at.alpha));
   // The wrap interval of a cycle blends towards sample 0 of the next cycle.
   const bool shift_next = grid.kind == motion::MotionKind::kCycle && at.index1 < at.index0 &&
-                          !grid.cycle_displacements.empty();
+                          !(grid.cycle_displacements.empty() && grid.cycle_rotations.empty());
+  const bool rotate_next = shift_next && !grid.cycle_rotations.empty();
   Level levels[motion::kMaxGridDimensions];
   motion::detail::broadcast_levels(window.weights, levels);
   const std::size_t blocks = motion::block_count(window.segment_count);
   for (std::size_t blk = 0; blk < blocks; ++blk) {
-    Block root = shift_next ? frame_block<true>(window, levels, blend, blk) : frame_block<false>(window, levels, blend, blk);
+    Block root = !shift_next ? frame_block<false, false>(window, levels, blend, blk)
+                 : rotate_next ? frame_block<true, true>(window, levels, blend, blk)
+                               : frame_block<true, false>(window, levels, blend, blk);
     motion::detail::normalize_orientations(root);
     motion::detail::store_block(output.data + blk * kBlockFloats, root);
   }

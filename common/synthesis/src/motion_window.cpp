@@ -18,6 +18,19 @@ T scalar_pyramid(std::array<T, motion::kMaxCorners>& v, const motion::GridLocati
   return v[0];
 }
 
+// The same pyramid for rotations, each pair slerped (math.h) and exactly
+// one operand at u = 0 or 1, so a node's own rotation is reproduced bit for
+// bit.
+motion::Quat rotation_pyramid(std::array<motion::Quat, motion::kMaxCorners>& v, const motion::GridLocation& location) {
+  std::size_t count = location.corner_count();
+  for (std::size_t d = 0; d < location.dimensions; ++d, count /= 2) {
+    const float u = location.coefficient[d];
+    for (std::size_t k = 0; k < count / 2; ++k)
+      v[k] = u == 0.0f ? v[2 * k] : u == 1.0f ? v[2 * k + 1] : motion::slerp(v[2 * k], v[2 * k + 1], u);
+  }
+  return v[0];
+}
+
 }  // namespace
 
 JobStatus MotionWindow::Compute(const motion::Database& database, std::size_t grid_index,
@@ -41,12 +54,14 @@ JobStatus MotionWindow::Compute(const motion::Database& database, std::size_t gr
   std::array<float, motion::kMaxCorners> durations{};
   std::array<float, motion::kMaxCorners> key_times{};
   std::array<motion::Vec3, motion::kMaxCorners> displacements{};
+  std::array<motion::Quat, motion::kMaxCorners> rotations{};
   for (std::size_t c = 0; c < corners; ++c) {
     const std::uint32_t node = location.corner_nodes[c];
     out->corner_motion[c] = grid.poses.data() + static_cast<std::size_t>(node) * grid.sample_count * floats;
     durations[c] = grid.durations[node];
     key_times[c] = grid.key_times.empty() ? 0.0f : grid.key_times[node];
     displacements[c] = grid.cycle_displacements.empty() ? motion::Vec3(0.0f) : grid.cycle_displacements[node];
+    rotations[c] = grid.cycle_rotations.empty() ? motion::Quat(1.0f, 0.0f, 0.0f, 0.0f) : grid.cycle_rotations[node];
   }
   out->location = location;
   out->weights = weights;
@@ -54,6 +69,8 @@ JobStatus MotionWindow::Compute(const motion::Database& database, std::size_t gr
   out->has_key_time = !grid.key_times.empty();
   out->key_time = scalar_pyramid(key_times, location);
   out->cycle_displacement = scalar_pyramid(displacements, location);
+  out->cycle_rotation =
+      grid.cycle_rotations.empty() ? motion::Quat(1.0f, 0.0f, 0.0f, 0.0f) : rotation_pyramid(rotations, location);
   out->floats_per_pose = floats;
   out->segment_count = database.skeleton().segment_count();
   out->grid = &grid;

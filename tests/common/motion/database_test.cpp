@@ -84,6 +84,16 @@ TEST(DatabaseCreate, AcceptsConsistentDataAndAddressesNodePoses) {
   EXPECT_EQ(db->payload_bytes(), expected_bytes);
 }
 
+TEST(DatabaseCreate, AcceptsOneUnitCycleRotationPerNode) {
+  auto grids = good_grids();
+  grids[1].cycle_rotations = {Quat(1.0f, 0.0f, 0.0f, 0.0f), glm::angleAxis(0.3f, Vec3(0.0f, 1.0f, 0.0f))};
+  std::string error;
+  const auto db = Database::Create(tracker_figure(), grids, &error);
+  ASSERT_TRUE(db) << error;
+  EXPECT_EQ(db->grids()[1].cycle_rotations.size(), 2u);
+  EXPECT_TRUE(db->grids()[0].cycle_rotations.empty()) << "empty means identity";
+}
+
 TEST(DatabaseCreate, RejectsEachKindOfBadData) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::size_t floats = pose_float_count(6);
@@ -126,6 +136,13 @@ TEST(DatabaseCreate, RejectsEachKindOfBadData) {
        {"grid 1 'walk'", "cycle_displacements"}},
       {"displacement NaN", [nan](auto& g) { g[1].cycle_displacements[1].z = nan; },
        {"grid 1 'walk'", "node 1", "displacement"}},
+      {"rotation count", [](auto& g) { g[1].cycle_rotations = {Quat(1.0f, 0.0f, 0.0f, 0.0f)}; },
+       {"grid 1 'walk'", "cycle_rotations", "has 1, nodes 2"}},
+      {"non-unit rotation",
+       [](auto& g) { g[1].cycle_rotations = {Quat(1.0f, 0.0f, 0.0f, 0.0f), Quat(0.9f, 0.0f, 0.1f, 0.0f)}; },
+       {"grid 1 'walk'", "node 1", "cycle rotation", "unit"}},
+      {"NaN rotation", [nan](auto& g) { g[1].cycle_rotations = {Quat(nan, 0.0f, 0.0f, 0.0f), Quat(1.0f, 0.0f, 0.0f, 0.0f)}; },
+       {"grid 1 'walk'", "node 0", "cycle rotation"}},
   };
   for (const Case& c : cases) {
     auto grids = good_grids();

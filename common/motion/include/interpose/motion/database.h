@@ -13,7 +13,8 @@
 // Invariants checked by Database::Create (violations return an error naming the
 // grid, node, sample and segment): every orientation unit, every position
 // finite, padding lanes neutral, array sizes consistent, durations finite and
-// >= 0 (> 0 for motions with more than one sample), unique non-empty grid names.
+// >= 0 (> 0 for motions with more than one sample), unique non-empty grid names,
+// cycle rotations (when present) one unit quaternion per node.
 
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,15 @@ struct MotionGrid {
   std::vector<float> key_times;              // optional, normalized time of each node's key instant
   std::vector<Vec3> cycle_displacements;     // optional (cycles): root advance per cycle per node, metres
   std::vector<float> poses;                  // node-major, sample-major, pose layout
+  // Optional (cycles): per node, the rotation (unit quaternion) of the root
+  // frame from the start of one cycle to the start of the next, in the
+  // frame of the cycle start; for gait a yaw about +y (a turning walk).
+  // Empty means identity for every node. With rotations, a cycle's sample n
+  // (the next cycle's start) is cycle_rotations[node] * sample 0 +
+  // cycle_displacements[node] (positions rotated, orientations
+  // premultiplied), and poses are stored relative to the cycle start
+  // position and heading.
+  std::vector<Quat> cycle_rotations{};
 
   SamplePolicy sample_policy() const { return kind == MotionKind::kCycle ? SamplePolicy::kWrap : SamplePolicy::kClamp; }
 };

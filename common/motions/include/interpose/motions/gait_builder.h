@@ -19,7 +19,15 @@
 //    position at the start is subtracted, and the height of the lower foot
 //    point at the start (y up), so the figure starts at the origin standing on
 //    y = foot height;
-//  - the displacement is the root's advance over the cycle (world frame).
+//  - the displacement is the root's advance over the cycle (world frame);
+//  - turning takes (heading change over the cycle >= straight_turn_deg): the
+//    start heading (yaw of the root's forward axis) is removed too, so
+//    positions, orientations and the displacement are in the frame of the
+//    cycle start, and the cycle rotation (the heading change, a yaw about +y)
+//    is stored per node in MotionGrid::cycle_rotations. Loop blending then
+//    blends towards the take one cycle earlier moved by the rigid motion
+//    from the cycle's start to its end. Straight takes keep identity and are
+//    built exactly as before turning support (bit for bit).
 //
 // Cycle detection: a foot is in contact while its speed is below
 // contact_speed_fraction times the root's mean horizontal speed; a touchdown
@@ -61,6 +69,15 @@ struct CycleOptions {
   std::string right_foot = "right_foot";
   double contact_speed_fraction = 0.2;   // of the root's mean horizontal speed
   double blend_fraction = 0.3;           // of the cycle, blended at its end
+  // Turning: the cycle's heading change (yaw about +y of the root segment's
+  // forward axis, local +z, between the cycle's start and end) below this
+  // counts as straight: identity cycle rotation, poses exactly as without
+  // turn handling.
+  double straight_turn_deg = 0.5;
+  // Store poses relative to the start heading even for a straight cycle
+  // (build_gait_grid sets it for every example when any example turns, so
+  // all nodes share one frame convention).
+  bool heading_relative = false;
 };
 
 struct CycleReport {
@@ -69,7 +86,8 @@ struct CycleReport {
   std::vector<double> right_touchdowns;
   double start = 0.0, end = 0.0;         // the cut, seconds
   double duration = 0.0;                 // end - start
-  motion::Vec3 displacement{0.0f};
+  motion::Vec3 displacement{0.0f};       // world frame (the take's)
+  double turn_deg = 0.0;                 // heading change over the cycle, + = left (towards +x facing +z); 0 if straight
   double right_touchdown_phase = 0.0;    // where the right foot lands in the cycle (about 0.5 for a walk)
   // Seam, largest over segments, before and after loop blending. Position:
   // |end - (start + displacement)| (m). Velocity: the velocity arriving at the
@@ -86,8 +104,12 @@ struct CycleMotion {
   std::vector<float> poses;
   std::uint32_t sample_count = 0;
   float duration = 0.0f;
-  motion::Vec3 displacement{0.0f};
+  motion::Vec3 displacement{0.0f};  // in the cycle start's frame (heading removed when heading-relative)
   CycleReport report;
+  // Root frame rotation from this cycle's start to the next's (yaw about +y);
+  // identity for a straight cycle (MotionGrid::cycle_rotations).
+  motion::Quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  bool heading_relative = false;  // poses and displacement relative to the start heading
 };
 
 // Detects, cuts and loop-blends one cycle of `clip`. sample_count 0 uses the

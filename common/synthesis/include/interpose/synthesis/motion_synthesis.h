@@ -29,7 +29,10 @@
 // n-1 -> "sample n") blends towards sample 0 shifted by the corner's cycle
 // displacement. A pose late in a cycle is therefore near the displacement and
 // the pose at phase 0 near the origin; GaitStepJob (gait_playback.h) adds the
-// displacement accumulated over completed cycles.
+// displacement accumulated over completed cycles. A grid with cycle rotations
+// (turning gait) stores poses relative to the cycle start's heading too, and
+// the wrap interval blends towards sample 0 rotated by the corner's cycle
+// rotation, then displaced (MotionGrid::cycle_rotations).
 //
 // Determinism: only IEEE add/sub/mul/div/sqrt in a fixed order (FP
 // contraction is off project-wide; no rsqrt, no FMA), on every dispatch path

@@ -2,7 +2,7 @@
 // The interpolation window of one motion synthesis (paper section 4): for a
 // parameter vector, the 2^p corner motions of the enclosing grid cell, their
 // pyramid weights, and the interpolated scalars of the motion (duration, key
-// instant, cycle displacement). It is computed once per parameter vector and
+// instant, cycle displacement and rotation). It is computed once per parameter vector and
 // reused for every time sample of the motion, as the paper prescribes.
 //
 // Scalars are interpolated by the same pyramid as the poses (grid.h corner
@@ -42,6 +42,10 @@ struct MotionWindow {
   bool has_key_time = false;
   float key_time = 0.0f;                     // normalized [0, 1]; valid when has_key_time
   motion::Vec3 cycle_displacement{0.0f};     // metres per cycle (0 when the grid stores none)
+  // Rotation of the root frame per cycle (MotionGrid::cycle_rotations;
+  // identity when the grid stores none): the same pyramid order, each pair
+  // combined by math.h slerp, and exactly a node's own value at u = 0 or 1.
+  motion::Quat cycle_rotation{1.0f, 0.0f, 0.0f, 0.0f};
 
   std::uint32_t sample_count() const { return grid ? grid->sample_count : 0; }
   motion::SamplePolicy sample_policy() const { return grid ? grid->sample_policy() : motion::SamplePolicy::kClamp; }
