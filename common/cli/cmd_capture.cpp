@@ -202,6 +202,17 @@ int run_gait(const std::vector<std::string>& args) {
     poses.push_back(std::move(pose));
   }
   if (!bvh::save_bvh(path, database->skeleton(), poses, 1.0 / fps, {}, &error)) throw std::runtime_error(error);
+  // No-pop figure: a sweep over the whole range against the data's own largest per-frame move.
+  const auto sweep = capture::play_gait(*database, params.front(), params.back(), 6.0 * window.duration, fps, &error);
+  if (!sweep) throw std::runtime_error(error);
+  double data_move = 0.0;
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    const motions::Clip section = capture::walking_section(takes[i], report.clips[i].analysis);
+    data_move = std::max(data_move, capture::max_frame_displacement(section) * section.frame_rate_hz / fps);
+  }
+  std::cout << "sweep " << params.front() << " -> " << params.back() << " over " << 6.0 * window.duration
+            << " s: largest per-frame segment move " << capture::max_frame_displacement(*sweep)
+            << " m, data's own (at " << fps << " Hz) " << data_move << " m\n";
   const motion::Vec3 d = window.cycle_displacement;
   std::cout << "at " << capture::gait_parameter_name(*family) << " = " << at << (window.location.outside() ? " (clamped)" : "")
             << ": cycle " << window.duration << " s, displacement (" << d.x << ", " << d.y << ", " << d.z

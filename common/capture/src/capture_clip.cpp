@@ -207,6 +207,7 @@ std::optional<CaptureClip> load_capture(const std::filesystem::path& path, const
 const char* issue_kind_name(IssueKind kind) {
   switch (kind) {
     case IssueKind::kRootJump: return "root_jump";
+    case IssueKind::kSegmentJump: return "segment_jump";
     case IssueKind::kInvalidPose: return "invalid_pose";
     case IssueKind::kStanding: return "standing";
     case IssueKind::kTooShort: return "too_short";
@@ -270,26 +271,33 @@ ClipAnalysis analyze_clip(const CaptureClip& capture, const AnalysisOptions& opt
       std::copy(clip.frame(f).data, clip.frame(f).data + clip.floats_per_pose(), p.view().data);
       poses.push_back(std::move(p));
     }
-    const bvh::JumpOptions jump_options{0, options.jump_max_speed_m_s, options.jump_median_factor};
-    const auto jumps = bvh::find_position_jumps(poses, dt, jump_options);
     const std::size_t base = first;
     std::size_t new_first = first, new_last = last;
-    for (const bvh::PositionJump& j : jumps) {
-      const std::size_t f = base + j.frame;  // jump between f - 1 and f
-      const std::string what = "body root '" + capture.skeleton.segment(0).name + "' jumps " + fmt(j.distance, 2) +
-                               " m between frames " + std::to_string(f - 1) + " and " + std::to_string(f);
-      if (f - base <= options.edge_frames) {
-        a.issues.push_back({IssueKind::kRootJump, new_first, true,
-                            capture.file + ": frame " + std::to_string(f) + ": " + what + "; frames " +
-                                std::to_string(new_first) + ".." + std::to_string(f - 1) + " trimmed"});
-        new_first = std::max(new_first, f);
-      } else if (f + options.edge_frames > last) {
-        a.issues.push_back({IssueKind::kRootJump, f, true,
-                            capture.file + ": frame " + std::to_string(f) + ": " + what + "; frames " +
-                                std::to_string(f) + ".." + std::to_string(new_last) + " trimmed"});
-        new_last = std::min(new_last, f - 1);
-      } else {
-        return reject(IssueKind::kRootJump, f, what + " inside the take; not trimmed");
+    // The body root first, then every other segment (a limb that teleports
+    // for a frame, as CMU 74_01's right hand at frame 0).
+    for (std::size_t seg = 0; seg < clip.segment_count; ++seg) {
+      const bvh::JumpOptions jump_options{seg, options.jump_max_speed_m_s, options.jump_median_factor};
+      const IssueKind kind = seg == 0 ? IssueKind::kRootJump : IssueKind::kSegmentJump;
+      for (const bvh::PositionJump& j : bvh::find_position_jumps(poses, dt, jump_options)) {
+        const std::size_t f = base + j.frame;  // jump between f - 1 and f
+        const std::string what = std::string(seg == 0 ? "body root '" : "segment '") +
+                                 capture.skeleton.segment(seg).name + "' jumps " + fmt(j.distance, 2) +
+                                 " m between frames " + std::to_string(f - 1) + " and " + std::to_string(f);
+        if (f - base <= options.edge_frames) {
+          if (f > new_first)
+            a.issues.push_back({kind, new_first, true,
+                                capture.file + ": frame " + std::to_string(f) + ": " + what + "; frames " +
+                                    std::to_string(new_first) + ".." + std::to_string(f - 1) + " trimmed"});
+          new_first = std::max(new_first, f);
+        } else if (f + options.edge_frames > last) {
+          if (f <= new_last)
+            a.issues.push_back({kind, f, true,
+                                capture.file + ": frame " + std::to_string(f) + ": " + what + "; frames " +
+                                    std::to_string(f) + ".." + std::to_string(new_last) + " trimmed"});
+          new_last = std::min(new_last, f - 1);
+        } else {
+          return reject(kind, f, what + " inside the take; not trimmed");
+        }
       }
     }
     first = new_first, last = new_last;

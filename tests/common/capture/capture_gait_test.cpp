@@ -138,3 +138,27 @@ TEST(CaptureGait, FamilyNamesParseBack) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CaptureGait, TurnHeadingStraightensAndRestoresATurningWalk) {
+  using namespace interpose;
+  const auto turning = capture::testing::synthetic_take("turn", {0.0, 35.0, 1.0, 5.0, 6});
+  const capture::ClipAnalysis before = capture::analyze_clip(turning);
+  ASSERT_FALSE(before.rejected) << before.reject_reason;
+  capture::CaptureClip straight = turning;
+  const double rate = before.turn_rate_deg_s * std::numbers::pi / 180.0;
+  capture::turn_heading(straight.clip, -rate, 0.0);
+  const capture::ClipAnalysis after = capture::analyze_clip(straight);
+  ASSERT_FALSE(after.rejected) << after.reject_reason;
+  EXPECT_NEAR(after.turn_rate_deg_s, 0.0, 1.5);
+  EXPECT_NEAR(after.speed_m_s, before.speed_m_s, 0.02 * before.speed_m_s);
+  capture::turn_heading(straight.clip, rate, 0.0);
+  double worst = 0.0;
+  for (std::size_t f = 0; f < turning.clip.frame_count(); ++f)
+    for (std::size_t s = 0; s < turning.clip.segment_count; ++s)
+      worst = std::max<double>(worst, glm::length(straight.clip.frame(f).position(s) - turning.clip.frame(f).position(s)));
+  EXPECT_LT(worst, 1e-3);
+}
+
+}  // namespace

@@ -127,10 +127,19 @@ TEST(CaptureReal, Cmu74SlopesOrderedNearTheManifestFigures) {
   EXPECT_NEAR(analysis(kSlope1).root_slope_deg, 7.0, 2.0);
   EXPECT_NEAR(analysis(kSlope3).root_slope_deg, 13.0, 2.0);
   // Standing at the start (~1.2-1.3 s at 120 fps) is not part of the walk.
+  // The first frames swing the right arm out of the first pose faster than
+  // any limb moves in the walk: reported and trimmed, never used.
   for (const char* f : {kSlope1, kSlope2, kSlope3}) {
     EXPECT_GT(analysis(f).first_frame, 90u) << f;
-    EXPECT_EQ(analysis(f).issues.front().kind, capture::IssueKind::kStanding) << f;
+    bool standing = false, arm = false;
+    for (const capture::ClipIssue& i : analysis(f).issues) {
+      standing |= i.kind == capture::IssueKind::kStanding && i.trimmed;
+      arm |= i.kind == capture::IssueKind::kSegmentJump && i.trimmed && i.frame < 5;
+    }
+    EXPECT_TRUE(standing) << f;
+    EXPECT_TRUE(arm) << f;
   }
+  EXPECT_GE(analysis(kLevel).first_frame, 4u);
 }
 
 TEST(CaptureReal, Cmu131StartWalkStopSectionIsTheWalk) {

@@ -10,8 +10,10 @@
 // needs, named by a per-rig heuristic or given explicitly.
 //
 // analyze_clip then:
-//  - checks for messy frames: a non-finite or invalid pose, and body-root
-//    jumps (bvh::find_position_jumps). Bad frames within edge_frames of
+//  - checks for messy frames: a non-finite or invalid pose, and jumps of the
+//    body root or of any other segment (bvh::find_position_jumps per
+//    segment: the CMU 74 takes swing the right arm ~0.1 m per 1/120 s frame
+//    over frames 0-4, out of their first pose). Bad frames within edge_frames of
 //    either end are trimmed (each trim is a report line naming the frames and
 //    why); a bad frame further inside rejects the clip with a message naming
 //    the file and the frame. Nothing is ever silently used.
@@ -124,8 +126,8 @@ struct AnalysisOptions {
   double section_rate_hz = 30.0;
 };
 
-enum class IssueKind { kRootJump, kInvalidPose, kStanding, kTooShort, kFewCycles };
-const char* issue_kind_name(IssueKind kind);  // "root_jump", "invalid_pose", "standing", "too_short", "few_cycles"
+enum class IssueKind { kRootJump, kSegmentJump, kInvalidPose, kStanding, kTooShort, kFewCycles };
+const char* issue_kind_name(IssueKind kind);  // "root_jump", "segment_jump", "invalid_pose", "standing", "too_short", "few_cycles"
 
 struct ClipIssue {
   IssueKind kind = IssueKind::kRootJump;
