@@ -204,7 +204,7 @@ void reach_figure(const Context& c, const std::filesystem::path& dir) {
     char text[96];
     std::snprintf(text, sizeof text, "%.2f s, key error %.3f mm (direct %.1f)", plan.duration_seconds,
                   static_cast<double>(plan.key_error_m) * 1e3, static_cast<double>(plan.direct_error_m) * 1e3);
-    fig.label(f1, {-0.62, 0.25 - 0.08 * static_cast<double>(i)}, text, colour);
+    fig.label(f1, {-0.62, 0.3 - 0.08 * static_cast<double>(i)}, text, colour);
   }
   fig.save(dir / "reach_motions.svg");
 }
