@@ -14,7 +14,8 @@ JobStatus GaitStepJob::Validate() const {
   if (state == nullptr) return JobStatus::Fail("GaitStepJob: state is null");
   if (!(state->phase >= 0.0 && state->phase < 1.0)) return JobStatus::Fail("GaitStepJob: state phase outside [0, 1)");
   if (!motion::is_finite(state->root_offset)) return JobStatus::Fail("GaitStepJob: state root offset is not finite");
-  if (!motion::is_unit(state->root_rotation))
+  // motion::is_unit, inline (NaN and infinity fail the comparison too): this runs every frame.
+  if (!(std::fabs(glm::dot(state->root_rotation, state->root_rotation) - 1.0f) <= motion::kUnitQuatTolerance))
     return JobStatus::Fail("GaitStepJob: state root rotation is not a unit quaternion");
   if (output.data == nullptr) return JobStatus::Fail("GaitStepJob: output pose data is null");
   if (output.segment_count != window->segment_count)

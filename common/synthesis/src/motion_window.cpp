@@ -54,14 +54,12 @@ JobStatus MotionWindow::Compute(const motion::Database& database, std::size_t gr
   std::array<float, motion::kMaxCorners> durations{};
   std::array<float, motion::kMaxCorners> key_times{};
   std::array<motion::Vec3, motion::kMaxCorners> displacements{};
-  std::array<motion::Quat, motion::kMaxCorners> rotations{};
   for (std::size_t c = 0; c < corners; ++c) {
     const std::uint32_t node = location.corner_nodes[c];
     out->corner_motion[c] = grid.poses.data() + static_cast<std::size_t>(node) * grid.sample_count * floats;
     durations[c] = grid.durations[node];
     key_times[c] = grid.key_times.empty() ? 0.0f : grid.key_times[node];
     displacements[c] = grid.cycle_displacements.empty() ? motion::Vec3(0.0f) : grid.cycle_displacements[node];
-    rotations[c] = grid.cycle_rotations.empty() ? motion::Quat(1.0f, 0.0f, 0.0f, 0.0f) : grid.cycle_rotations[node];
   }
   out->location = location;
   out->weights = weights;
@@ -69,8 +67,12 @@ JobStatus MotionWindow::Compute(const motion::Database& database, std::size_t gr
   out->has_key_time = !grid.key_times.empty();
   out->key_time = scalar_pyramid(key_times, location);
   out->cycle_displacement = scalar_pyramid(displacements, location);
-  out->cycle_rotation =
-      grid.cycle_rotations.empty() ? motion::Quat(1.0f, 0.0f, 0.0f, 0.0f) : rotation_pyramid(rotations, location);
+  out->cycle_rotation = motion::Quat(1.0f, 0.0f, 0.0f, 0.0f);
+  if (!grid.cycle_rotations.empty()) {  // only turning grids pay for it
+    std::array<motion::Quat, motion::kMaxCorners> rotations;
+    for (std::size_t c = 0; c < corners; ++c) rotations[c] = grid.cycle_rotations[location.corner_nodes[c]];
+    out->cycle_rotation = rotation_pyramid(rotations, location);
+  }
   out->floats_per_pose = floats;
   out->segment_count = database.skeleton().segment_count();
   out->grid = &grid;
