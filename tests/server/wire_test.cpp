@@ -134,6 +134,25 @@ TEST(DatabaseCodec, RoundTripIsBitExact) {
   EXPECT_EQ(wire::serialize_database(*back, {"n", "d", "s"}), bytes);
 }
 
+TEST(DatabaseCodec, CycleRotationsSurviveTheRoundTrip) {
+  const motion::Database demo = server::make_demo_database(2, 4);
+  std::vector<motion::MotionGrid> grids(demo.grids().begin(), demo.grids().end());
+  motion::MotionGrid& wave = grids[1];
+  for (std::uint32_t n = 0; n < wave.grid.node_count(); ++n)
+    wave.cycle_rotations.push_back(glm::angleAxis(0.1f * static_cast<float>(n + 1), motion::Vec3(0.0f, 1.0f, 0.0f)));
+  std::string error;
+  auto db = motion::Database::Create(demo.skeleton(), grids, &error);
+  ASSERT_TRUE(db) << error;
+  auto back = wire::parse_database(wire::serialize_database(*db), &error);
+  ASSERT_TRUE(back) << error;
+  ASSERT_EQ(back->grids()[1].cycle_rotations.size(), wave.cycle_rotations.size());
+  for (std::size_t n = 0; n < wave.cycle_rotations.size(); ++n) {
+    const motion::Quat& a = wave.cycle_rotations[n];
+    const motion::Quat& b = back->grids()[1].cycle_rotations[n];
+    EXPECT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w) << "node " << n;
+  }
+}
+
 TEST(DatabaseCodec, InvalidDatabaseIsRejectedNamingTheProblem) {
   const motion::Database db = server::make_demo_database(2, 4);
   pb::Database message = wire::to_proto(db);

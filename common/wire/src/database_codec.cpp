@@ -65,6 +65,12 @@ pb::Database to_proto(const motion::Database& database, const DatabaseMetadata& 
       grid->add_cycle_displacements(d.z);
     }
     grid->mutable_poses()->Add(g.poses.begin(), g.poses.end());
+    for (const motion::Quat& q : g.cycle_rotations) {
+      grid->add_cycle_rotations(q.x);
+      grid->add_cycle_rotations(q.y);
+      grid->add_cycle_rotations(q.z);
+      grid->add_cycle_rotations(q.w);
+    }
   }
   return out;
 }
@@ -103,6 +109,7 @@ std::optional<motion::Database> from_proto(const pb::Database& message, std::str
       return fail(where + "unknown motion kind " + std::to_string(in.kind()));
     if (in.cycle_displacements_size() % 3 != 0)
       return fail(where + "cycle_displacements must hold 3 floats per node");
+    if (in.cycle_rotations_size() % 4 != 0) return fail(where + "cycle_rotations must hold 4 floats per node");
     motion::MotionGrid out{.name = in.name(),
                            .parameter_names = {in.parameter_names().begin(), in.parameter_names().end()},
                            .parameter_site = in.parameter_site(),
@@ -116,6 +123,9 @@ std::optional<motion::Database> from_proto(const pb::Database& message, std::str
     for (int i = 0; i + 2 < in.cycle_displacements_size(); i += 3)
       out.cycle_displacements.emplace_back(in.cycle_displacements(i), in.cycle_displacements(i + 1),
                                            in.cycle_displacements(i + 2));
+    for (int i = 0; i + 3 < in.cycle_rotations_size(); i += 4)  // glm::quat(w, x, y, z)
+      out.cycle_rotations.emplace_back(in.cycle_rotations(i + 3), in.cycle_rotations(i), in.cycle_rotations(i + 1),
+                                       in.cycle_rotations(i + 2));
     grids.push_back(std::move(out));
   }
   auto database = motion::Database::Create(std::move(*skeleton), std::move(grids), &why);
