@@ -8,8 +8,9 @@
 // the synthetic gait), prints the per-take report, and exports a synthesized
 // walk at VALUE (default: halfway between the two lowest estimates) as BVH
 // (metres, ZXY) via interpose::bvh, so it can be looked at in any viewer.
-// Turn grids hold straightened cycles; the export re-applies the turn at the
-// requested rate (capture::turn_heading) so the BVH walks the curve.
+// Turn grids carry per-cycle rotations, so the exported walk turns; with
+// --straighten-turns the cycles are straightened and the export re-applies
+// the turn at the requested rate (capture::turn_heading).
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -142,7 +143,9 @@ int run_gait(const std::vector<std::string>& args) {
       "cycles", po::value(&cycles)->default_value(3.0), "cycles to export")(
       "fps", po::value(&fps)->default_value(60.0), "output frame rate, Hz")(
       "left-foot", po::value(&load.feet.left), "left foot joint or site name")(
-      "right-foot", po::value(&load.feet.right), "right foot joint or site name");
+      "right-foot", po::value(&load.feet.right), "right foot joint or site name")(
+      "straighten-turns", po::bool_switch(&gait.straighten_turns),
+      "--by turn: straighten the takes instead of storing per-cycle rotations");
   po::positional_options_description positional;
   positional.add("file", -1);
   po::variables_map vm;
@@ -190,7 +193,7 @@ int run_gait(const std::vector<std::string>& args) {
   auto played = capture::play_gait(*database, at, at, cycles * window.duration, fps, &error);
   if (!played) throw std::runtime_error(error);
   // Turn grids store straightened cycles (capture_gait.h); put the turn back for viewing.
-  if (*family == capture::GaitFamily::kTurn) capture::turn_heading(*played, at * 3.14159265358979323846 / 180.0, 0.0);
+  if (*family == capture::GaitFamily::kTurn && gait.straighten_turns) capture::turn_heading(*played, at * 3.14159265358979323846 / 180.0, 0.0);
   std::filesystem::create_directories(out_dir);
   char name[128];
   std::snprintf(name, sizeof name, "%s_%.3f.bvh", capture::gait_grid_name(*family), static_cast<double>(at));

@@ -201,7 +201,7 @@ std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<
       if (issue.trimmed) r.trims.push_back(issue.message);
     r.parameter = family_parameter(family, r.analysis);
     motions::Clip section = reorder(walking_section(take, r.analysis), order);
-    if (family == GaitFamily::kTurn) {
+    if (family == GaitFamily::kTurn && options.straighten_turns) {
       // Straighten the walk (see the header): heading frozen at mid-section.
       turn_heading(section, -r.analysis.turn_rate_deg_s / kDeg, 0.5 * section.duration());
       r.straightened_deg_s = r.analysis.turn_rate_deg_s;

@@ -42,7 +42,9 @@ inline void expect_plausible_midpoint(const motion::Database& database, const Ca
   EXPECT_LE(window.duration, std::max(da, db) + 1e-4);
   const double sa = 2.0 * report.clips[a].step_length_m, sb = 2.0 * report.clips[b].step_length_m;
   const double stride = horizontal_length(window.cycle_displacement);
-  EXPECT_GE(stride, std::min(sa, sb) - 1e-4);
+  // 1 % slack below: turning cycles' displacements point in different
+  // directions (cycle-start frame), and their lerp is shorter than either.
+  EXPECT_GE(stride, 0.99 * std::min(sa, sb) - 1e-4);
   EXPECT_LE(stride, std::max(sa, sb) + 1e-4);
 
   // Contact pattern over 4 cycles at 30 Hz: the same detector on the played

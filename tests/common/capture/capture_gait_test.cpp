@@ -55,12 +55,32 @@ TEST(CaptureGait, TurnGridAlignsHeadingsAndKeepsTheTurnSign) {
   EXPECT_LT(report.clips[0].parameter, -20.0f);
   EXPECT_NEAR(report.clips[1].parameter, 0.0f, 2.0f);
   EXPECT_GT(report.clips[2].parameter, 20.0f);
-  // Turning takes were rotated so their cycle's chord points along +z.
-  EXPECT_GT(std::abs(report.clips[0].heading_aligned_deg), 5.0);
-  for (std::size_t node = 0; node < db->grids()[0].grid.node_count(); ++node) {
-    const motion::Vec3 d = db->grids()[0].cycle_displacements[node];
+  // Per-cycle rotations with the turn's sign; playback turns at the take's rate.
+  const auto& g = db->grids()[0];
+  ASSERT_EQ(g.cycle_rotations.size(), g.grid.node_count());
+  const auto yaw = [](const motion::Quat& q) { return 2.0 * std::atan2(q.y, q.w) * 180.0 / std::numbers::pi; };
+  EXPECT_LT(yaw(g.cycle_rotations.front()), -10.0);
+  EXPECT_GT(yaw(g.cycle_rotations.back()), 10.0);
+  for (std::size_t i : {0u, 2u}) {
+    const float p = report.clips[i].parameter;
+    const auto played = capture::play_gait(*db, p, p, 4.0, 60.0, &error);
+    ASSERT_TRUE(played) << error;
+    auto replay = capture::make_capture("replay", db->skeleton(), *played, takes[0].feet, &error);
+    ASSERT_TRUE(replay) << error;
+    const capture::ClipAnalysis a = capture::analyze_clip(*replay);
+    ASSERT_FALSE(a.rejected) << a.reject_reason;
+    EXPECT_NEAR(a.turn_rate_deg_s, p, 0.15 * std::abs(p)) << report.clips[i].file;
+  }
+  // Straightened instead: straight cycles, the turn removed.
+  capture::CaptureGaitOptions straighten;
+  straighten.straighten_turns = true;
+  capture::CaptureGaitReport straight_report;
+  const auto straight = capture::build_turn_gait(takes, straighten, &straight_report, &error);
+  ASSERT_TRUE(straight) << error;
+  EXPECT_NEAR(straight_report.clips[0].straightened_deg_s, report.clips[0].parameter, 1e-3);
+  for (std::size_t node = 0; node < straight->grids()[0].grid.node_count(); ++node) {
+    const motion::Vec3 d = straight->grids()[0].cycle_displacements[node];
     EXPECT_NEAR(d.x, 0.0f, 0.02f * d.z) << "node " << node;
-    EXPECT_GT(d.z, 0.5f);
   }
   expect_plausible_midpoint(*db, report, takes, 0, 1);
   expect_plausible_midpoint(*db, report, takes, 1, 2);

@@ -16,18 +16,19 @@
 //    points along +z (takes are recorded walking in any direction; the grid
 //    interpolates world positions, which needs a common heading). The cycle
 //    is found with motions::cut_cycle on the section, as the builder does.
-//  - turning takes (family kTurn only) are straightened first: the heading
-//    change at the estimated turn rate is removed (turn_heading with the
-//    opposite rate, about mid-section), so the cycle is stored in a frame
-//    that turns with the walker and loops without the feet sliding. Why: a
-//    MotionGrid cycle carries a root translation per cycle but no rotation,
-//    so an unstraightened turning cycle can only be loop-blended back to its
-//    start heading (measured on Bandai: 0.37-0.47 m seams, feet sliding
-//    ~1.2 m/s during stance at playback). Playback of the grid therefore
-//    walks straight with the turning gait's body mechanics (lean, step
-//    asymmetry); turn_heading(played, +rate) re-applies the turn offline (the
-//    CLI does for its BVH). A runtime turn needs a per-cycle yaw in
-//    MotionGrid / GaitStepJob (not in this module).
+//    (When any cycle turns, the builder re-expresses every cycle in its
+//    start heading frame, which makes this alignment redundant but harmless.)
+//  - turning takes: the builder stores each turning cycle relative to its
+//    start position and heading with its heading change in
+//    MotionGrid::cycle_rotations, and GaitStepJob composes the rotations, so
+//    playback turns at the interpolated rate. Optionally (straighten_turns,
+//    family kTurn) takes are straightened instead: the heading change at the
+//    estimated rate is removed first (turn_heading with the opposite rate,
+//    about mid-section), the grid then plays a straight walk with the turning
+//    gait's body mechanics and turn_heading(played, +rate) re-applies the
+//    turn offline. That was the only way before cycle rotations existed
+//    (measured on Bandai without either: 0.37-0.47 m loop seams, the played
+//    right foot sliding ~1.2 m/s during stance).
 // The grid parameter of each take is its estimated value (irregular); the
 // builder resamples onto a regular grid over [min, max]. grid_nodes 0 picks
 // a spacing of at most 0.4 x the smallest gap between takes (2..65 nodes), so
@@ -61,6 +62,7 @@ struct CaptureGaitOptions {
   std::uint32_t sample_count = 0;  // 0: the longest cycle's frame count
   std::uint32_t grid_nodes = 0;    // 0: from the smallest gap between takes (see above)
   float bone_tolerance_m = 0.01f;  // rest translation difference allowed between takes
+  bool straighten_turns = false;   // kTurn: straighten takes instead of per-cycle rotations (see above)
 };
 
 struct CaptureClipReport {
