@@ -15,6 +15,11 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// The replaced operator new allocates with malloc and the replaced delete
+// frees with free, a matched pair; GCC 12 at -O2 (the sanitizer build) inlines
+// both into gtest's test factory and wrongly reports new/free as mismatched.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
