@@ -162,11 +162,19 @@ INTERPOSE_PYRAMID_INLINE bool run_pyramid_impl(const PoseConstView* corners, con
 using PyramidEntryPoints = detail::PathEntryPoints<&run_pyramid_impl>;
 using RunPyramidFn = PyramidEntryPoints::Fn;
 
+// Feature names both GCC and clang accept (clang 14, used for the fuzz build,
+// has no ISA-level names such as "x86-64-v3"). Every CPU with AVX2, FMA and
+// BMI1/2 also has the rest of x86-64-v3 (F16C, LZCNT, MOVBE); likewise the
+// AVX-512 F/BW/DQ/VL set for x86-64-v4.
 bool cpu_supports(PyramidPath path) {
   __builtin_cpu_init();
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                  __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
   switch (path) {
-    case PyramidPath::kX86_64_V4: return __builtin_cpu_supports("x86-64-v4");
-    case PyramidPath::kX86_64_V3: return __builtin_cpu_supports("x86-64-v3");
+    case PyramidPath::kX86_64_V4:
+      return v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+    case PyramidPath::kX86_64_V3: return v3;
     case PyramidPath::kBaseline: return true;
   }
   return false;

@@ -19,6 +19,10 @@ namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 
+// The replaced new/delete are a matched malloc/free pair; GCC 12 at -O2 (the
+// sanitizer build) inlines them and wrongly reports them as mismatched.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* counted_alloc(std::size_t size) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;

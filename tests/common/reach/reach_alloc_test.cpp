@@ -11,6 +11,10 @@ namespace {
 std::atomic<std::size_t> g_allocations{0};
 }
 
+// The replaced new/delete are a matched malloc/free pair; GCC 12 at -O2 (the
+// sanitizer build) inlines them and wrongly reports them as mismatched.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
