@@ -11,6 +11,12 @@ if(INTERPOSE_BUILD_TESTS)
   target_compile_definitions(interpose_test_support INTERFACE
     INTERPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  # Replaces the global operator new to count allocations: link it only into
+  # executables whose tests assert that a hot path does not allocate.
+  add_library(interpose_test_allocation_counter OBJECT support/allocation_counter.cpp)
+  add_library(interpose::test_allocation_counter ALIAS interpose_test_allocation_counter)
+  target_include_directories(interpose_test_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
   # interpose_add_test(name sources... LIBS libs...): one executable, its
   # cases discovered by ctest with the given label.
   function(interpose_add_test name)

@@ -4,7 +4,7 @@ interpose_add_test(interpose_actions_tests
 # Separate executable: it replaces the global operator new to count allocations.
 interpose_add_test(interpose_actions_alloc_tests
   SOURCES allocation_test.cpp
-  LIBS interpose::actions interpose::actions_builder interpose::reach_builder interpose::writing)
+  LIBS interpose::test_allocation_counter interpose::actions interpose::actions_builder interpose::reach_builder interpose::writing)
 # The command-line tool end to end: synth reach|helix|write, figures motions.
 if(TARGET interpose)
   interpose_add_test(interpose_actions_cli_tests SOURCES actions_cli_test.cpp LIBS GTest::gmock LABEL integration)

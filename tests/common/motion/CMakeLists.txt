@@ -13,4 +13,4 @@ interpose_add_test(interpose_motion_tests
 # executable: the counting must not interfere with the other tests.
 interpose_add_test(interpose_motion_alloc_tests
   SOURCES allocation_test.cpp
-  LIBS interpose::motion)
+  LIBS interpose::motion interpose::test_allocation_counter)

@@ -1,27 +1,14 @@
 // Hot-path allocation check: counts global operator new calls while queries run.
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 #include "reach_fixture.h"
 
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-
-// The replaced new/delete are a matched malloc/free pair; GCC 12 at -O2 (the
-// sanitizer build) inlines them and wrongly reports them as mismatched.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace interpose::reach {
 namespace {
@@ -36,19 +23,19 @@ TEST(ReachHotPath, QueriesDoNotAllocate) {
   const std::vector<Vec3> targets = test::random_targets(space, 200, 3);
   motion::Pose pose(motion::tracker::kSegmentCount);
   ReachOutcome outcome;
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = interpose::testing::allocation_count();
   bool all_ok = true;
   for (const Vec3& t : targets) {
     all_ok &= ReachJob{&space, t, false, 0, 1e-4f, pose.view(), &outcome}.Run().ok();
     all_ok &= ReachJob{&space, t, true, 4, 1e-4f, pose.view(), &outcome}.Run().ok();
     all_ok &= NearestExampleJob{&*index, t, pose.view(), nullptr, &outcome}.Run().ok();
   }
-  const std::size_t after = g_allocations.load();
+  const std::size_t after = interpose::testing::allocation_count();
   EXPECT_TRUE(all_ok);
   EXPECT_EQ(after - before, 0u);
   // The counter works: an allocation outside the hot path is seen.
   auto* probe = new int(1);
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(interpose::testing::allocation_count(), after);
   delete probe;
 }
 

@@ -2,6 +2,8 @@
 // global operator new (this test executable only).
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -11,22 +13,6 @@
 #include "interpose/synthesis/motion_synthesis.h"
 #include "random_motion_grid.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// The replaced operator new allocates with malloc and the replaced delete
-// frees with free, a matched pair; GCC 12 at -O2 (the sanitizer build) inlines
-// both into gtest's test factory and wrongly reports new/free as mismatched.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -44,20 +30,20 @@ TEST(SynthesisAllocations, WindowFrameClipAndGaitStepAllocateNothing) {
   const std::array<float, 3> params{0.2f, 0.4f, 0.9f};
   synthesis::MotionWindow window;
 
-  const long before = g_allocations.load();
+  const long before = interpose::testing::allocation_count();
   ASSERT_TRUE(synthesis::MotionWindow::Compute(db, 0, params, &window));
   for (int i = 0; i < 100; ++i) {
     ASSERT_TRUE((synthesis::MotionFrameJob{&window, i * 0.037, out.view()}.Run()));
     ASSERT_TRUE((synthesis::GaitStepJob{&window, 1.0 / 60.0, &state, out.view()}.Run()));
   }
   ASSERT_TRUE((synthesis::MotionClipJob{&window, 120.0, 0.0, 50, clip}.Run()));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(interpose::testing::allocation_count() - before, 0);
 
   // The counter works: a vector allocation is seen.
-  const long probe = g_allocations.load();
+  const long probe = interpose::testing::allocation_count();
   std::vector<int>* v = new std::vector<int>(10);
   delete v;
-  EXPECT_GE(g_allocations.load() - probe, 2);
+  EXPECT_GE(interpose::testing::allocation_count() - probe, 2);
 }
 
 }  // namespace
