@@ -1,5 +1,6 @@
 #include "interpose/actions/reach_motion.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -26,10 +27,105 @@ JobStatus enforce(const ReachMotionPlan& plan, motion::PoseView pose) {
   return motion::LimbLengthJob{plan.skeleton, pose}.Run();
 }
 
-// The plan's pose at t: the window's frame, then limb lengths.
+const Quat kIdentity{1.0f, 0.0f, 0.0f, 0.0f};
+
+// The rotation taking the direction of a onto that of b: (1 + u.v, u x v)
+// normalized (sqrt only); identity when either is degenerate or they are
+// opposite (not reached: corrections are small).
+Quat from_to(const Vec3& a, const Vec3& b) {
+  const float la = glm::length(a), lb = glm::length(b);
+  if (!(la > 1e-9f) || !(lb > 1e-9f)) return kIdentity;
+  const Vec3 u = a / la, v = b / lb;
+  const float w = 1.0f + glm::dot(u, v);
+  if (!(w > 1e-6f)) return kIdentity;
+  return glm::normalize(Quat(w, glm::cross(u, v)));
+}
+
+// Identity -> q at weight w, normalized (q.w >= 0 for from_to's rotations).
+Quat partial(const Quat& q, float w) {
+  return glm::normalize(Quat((1.0f - w) + w * q.w, w * q.x, w * q.y, w * q.z));
+}
+
+// The shoulder point of a line-linked segment: its parent's origin plus the attach point.
+Vec3 attach_point(const motion::Skeleton& skeleton, motion::PoseConstView pose, std::size_t segment) {
+  const auto parent = static_cast<std::size_t>(skeleton.segment(segment).parent);
+  return pose.position(parent) + pose.orientation(parent) * skeleton.segment(segment).attach;
+}
+
+bool in_subtree(const motion::Skeleton& skeleton, std::size_t segment, std::size_t root) {
+  for (int s = static_cast<int>(segment); s >= 0; s = skeleton.segment(static_cast<std::size_t>(s)).parent)
+    if (static_cast<std::size_t>(s) == root) return true;
+  return false;
+}
+
+// Correction weight at t (header): minimum-jerk rise to 1 at the key instant, fall to 0 at the end.
+float correction_weight(const ReachMotionPlan& plan, double t) {
+  const double key = plan.key_seconds, end = plan.duration_seconds;
+  if (!(t > 0.0) || !(t < end)) return 0.0f;
+  const double s = t <= key ? t / key : (end - t) / (end - key);
+  return static_cast<float>(s * s * s * (10.0 + s * (-15.0 + 6.0 * s)));
+}
+
+// Applies the plan's correction at weight w: the arm subtree bends about the
+// elbow, then swings about the shoulder point, rotations taken from the
+// parent's frame of this pose.
+void apply_correction(const ReachMotionPlan& plan, float w, motion::PoseView pose) {
+  if (!plan.corrected || !(w > 0.0f)) return;
+  const motion::Skeleton& skeleton = *plan.skeleton;
+  const std::size_t arm = plan.arm_segment;
+  const Quat parent = pose.orientation(static_cast<std::size_t>(skeleton.segment(arm).parent));
+  const Quat bend = parent * partial(plan.correction_bend, w) * glm::conjugate(parent);
+  const Quat swing = parent * partial(plan.correction_swing, w) * glm::conjugate(parent);
+  const Vec3 shoulder = attach_point(skeleton, pose, arm);
+  const Vec3 elbow = pose.position(arm);
+  for (std::size_t s = arm; s < pose.segment_count; ++s) {
+    if (!in_subtree(skeleton, s, arm)) continue;
+    const Vec3 bent = elbow + bend * (pose.position(s) - elbow);
+    pose.set_position(s, shoulder + swing * (bent - shoulder));
+    pose.set_orientation(s, glm::normalize(swing * (bend * pose.orientation(s))));
+  }
+}
+
+// The two-link correction moving the site of key_pose onto goal (header):
+// false when the site segment is not a line link (nothing to bend).
+bool compute_correction(const ReachMotionSpace& space, motion::PoseConstView key_pose, const Vec3& goal,
+                        ReachMotionPlan* plan) {
+  const motion::Skeleton& skeleton = space.database->skeleton();
+  const std::size_t arm = space.site_segment;
+  const motion::SegmentDef& def = skeleton.segment(arm);
+  if (def.link != motion::LinkKind::kLine || def.parent < 0) return false;
+  const Vec3 shoulder = attach_point(skeleton, key_pose, arm);
+  const Vec3 a = key_pose.position(arm) - shoulder;  // upper arm
+  const Vec3 b = space.site_position(key_pose) - key_pose.position(arm);  // elbow -> hand
+  const float l1 = glm::length(a), l2 = glm::length(b);
+  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return false;
+  // Bend: b rotated in the plane of (a, b) to the elbow angle that puts the
+  // hand at the goal's distance from the shoulder (clamped to the arm's span).
+  const float span = std::clamp(glm::length(goal - shoulder), std::fabs(l1 - l2) + 1e-4f, l1 + l2 - 1e-4f);
+  const Vec3 along = a / l1;
+  const Vec3 across = b - glm::dot(b, along) * along;
+  Quat bend = kIdentity;
+  Vec3 bent = b;
+  if (const float la = glm::length(across); la > 1e-6f * l2) {
+    const float c = std::clamp((span * span - l1 * l1 - l2 * l2) / (2.0f * l1 * l2), -1.0f, 1.0f);
+    bent = l2 * (c * along + std::sqrt(1.0f - c * c) * (across / la));
+    bend = from_to(b, bent);
+  }
+  const Quat swing = from_to(a + bent, goal - shoulder);
+  const Quat parent = key_pose.orientation(static_cast<std::size_t>(def.parent));
+  plan->corrected = true;
+  plan->arm_segment = arm;
+  plan->correction_bend = glm::normalize(glm::conjugate(parent) * bend * parent);
+  plan->correction_swing = glm::normalize(glm::conjugate(parent) * swing * parent);
+  return true;
+}
+
+// The plan's pose at t: the window's frame, limb lengths, the key-residual correction.
 JobStatus frame_at(const ReachMotionPlan& plan, double t, motion::PoseView output) {
   if (JobStatus s = synthesis::MotionFrameJob{&plan.window, t, output}.Run(); !s) return s;
-  return enforce(plan, output);
+  if (JobStatus s = enforce(plan, output); !s) return s;
+  apply_correction(plan, correction_weight(plan, t), output);
+  return JobStatus::Ok();
 }
 
 JobStatus validate_plan(const ReachMotionPlan* plan, const char* null_msg) {
@@ -129,6 +225,13 @@ JobStatus ReachMotionPlanJob::Run() const {
     previous_residual = residual;
     query = glm::clamp(query - glm::inverse(jacobian) * residual, lo, hi);
   }
+  result.refined_error_m = result.key_error_m;
+  if (options.correct_key_residual && result.key_error_m > options.tolerance_m &&
+      compute_correction(*space, key_pose, glm::clamp(target, lo, hi), &result)) {
+    if (JobStatus s = frame_at(result, result.key_seconds, key_pose); !s) return s;
+    result.key_hand = space->site_position(key_pose);
+    result.key_error_m = glm::length(result.key_hand - target);
+  }
   result.converged = result.key_error_m <= options.tolerance_m;
   *plan = result;
   return JobStatus::Ok();
@@ -164,10 +267,11 @@ JobStatus ReachMotionClipJob::Run() const {
   if (JobStatus s = Validate(); !s) return s;
   if (JobStatus s = synthesis::MotionClipJob{&plan->window, frame_rate_hz, 0.0, frame_count, output}.Run(); !s)
     return s;
-  if (!plan->enforce_limb_lengths) return JobStatus::Ok();
+  if (!plan->enforce_limb_lengths && !plan->corrected) return JobStatus::Ok();
   for (std::size_t k = 0; k < frame_count; ++k) {
     const motion::PoseView frame{output.data() + k * plan->window.floats_per_pose, plan->window.segment_count};
     if (JobStatus s = enforce(*plan, frame); !s) return s;
+    apply_correction(*plan, correction_weight(*plan, static_cast<double>(k) / frame_rate_hz), frame);
   }
   return JobStatus::Ok();
 }

@@ -55,9 +55,9 @@ TEST(ReachMotion, AtAGridNodeTheDirectMotionHitsTheNode) {
 // direct motion misses by centimetres between nodes; iterative accuracy puts
 // the hand on the target. Near the grid's near face (z = 0.25 m) the
 // interpolated hand bulges away from the body, so targets within a few
-// centimetres of that face would need a query point outside the grid: there
-// the residual is bounded but not zero (reported, not hidden); so for targets
-// within a few millimetres of the other faces.
+// centimetres of that face would need a query point outside the grid: the
+// refinement alone stalls there (refined_error_m), and the key-residual
+// correction removes the rest (the face sweep below measures both).
 TEST(ReachMotion, HitsTheTargetAtTheKeyInstant) {
   const auto targets = random_targets(400, 7);
   const Vec3 lo = actions_data().motion_space.lower(), hi = actions_data().motion_space.upper();
@@ -98,7 +98,69 @@ TEST(ReachMotion, HitsTheTargetAtTheKeyInstant) {
   EXPECT_GT(direct.back(), 0.01f) << "sparse data: the direct motion should miss by centimetres somewhere";
   EXPECT_LT(refined[refined.size() / 2], 1e-5f);
   EXPECT_LT(interior.back(), 1e-4f) << "refined key-instant error must be far below 1 mm in the interior";
-  EXPECT_LT(refined.back(), 0.03f);
+  EXPECT_LT(refined.back(), 1e-4f);
+}
+
+// The whole grid box, faces, edges and corners included (11 x 11 x 11
+// targets). Without the key-residual correction the clamped refinement stalls
+// on the near (z = 0.25 m) and top (y = 1.45 m) faces, where the query would
+// have to leave the grid (reach_motion.h): measured worst 37 mm. With it the
+// hand meets every target at the key instant; limb lengths stay exact, and
+// the corrected motion stays smooth (no frame-to-frame jump of the hand
+// larger than the uncorrected motion's largest plus 2 mm at 120 Hz).
+TEST(ReachMotion, HitsEveryTargetOfTheGridBoxIncludingItsFaces) {
+  const auto& space = actions_data().motion_space;
+  const Vec3 lo = space.lower(), hi = space.upper();
+  constexpr int kSteps = 11;
+  ReachMotionOptions uncorrected;
+  uncorrected.correct_key_residual = false;
+  float worst_before = 0.0f, worst_after = 0.0f, worst_step_growth = 0.0f;
+  Vec3 worst_target(0.0f);
+  std::size_t corrected = 0;
+  motion::Pose pose(6), previous(6), plain(6), plain_previous(6);
+  for (int i = 0; i < kSteps; ++i)
+    for (int j = 0; j < kSteps; ++j)
+      for (int k = 0; k < kSteps; ++k) {
+        const Vec3 u(static_cast<float>(i) / (kSteps - 1), static_cast<float>(j) / (kSteps - 1),
+                     static_cast<float>(k) / (kSteps - 1));
+        const Vec3 t = lo + (hi - lo) * u;
+        const ReachMotionPlan before = plan_for(t, uncorrected);
+        const ReachMotionPlan after = plan_for(t);
+        ASSERT_FALSE(after.outside_mask);
+        EXPECT_FALSE(before.corrected);
+        EXPECT_EQ(after.refined_error_m, before.key_error_m);
+        worst_before = std::max(worst_before, before.key_error_m);
+        if (after.key_error_m > worst_after) worst_after = after.key_error_m, worst_target = t;
+        corrected += after.corrected ? 1 : 0;
+        if (!after.corrected || (i + j + k) % 7 != 0) continue;
+        // A sample of the corrected motions, frame by frame at 120 Hz.
+        ASSERT_TRUE((ReachMotionFrameJob{&after, after.key_seconds, pose.view()}.Run()));
+        EXPECT_NEAR(glm::length(space.site_position(pose) - t), after.key_error_m, 1e-7f);
+        float step = 0.0f, plain_step = 0.0f;
+        for (std::size_t f = 0; f < reach_motion_frame_count(after, 120.0); ++f) {
+          const double time = static_cast<double>(f) / 120.0;
+          ASSERT_TRUE((ReachMotionFrameJob{&after, time, pose.view()}.Run()));
+          ReachMotionPlan off = after;
+          off.corrected = false;
+          ASSERT_TRUE((ReachMotionFrameJob{&off, time, plain.view()}.Run()));
+          EXPECT_LT(reach::max_relative_limb_length_error(motion::tracker_figure(), pose), 1e-5f);
+          if (f > 0) {
+            step = std::max(step, glm::length(space.site_position(pose) - space.site_position(previous)));
+            plain_step =
+                std::max(plain_step, glm::length(space.site_position(plain) - space.site_position(plain_previous)));
+          }
+          std::swap(pose, previous);
+          std::swap(plain, plain_previous);
+        }
+        worst_step_growth = std::max(worst_step_growth, step - plain_step);
+      }
+  std::printf("grid-box sweep, %d^3 targets (faces included): worst key-instant hand error without correction %.2f mm, "
+              "with %.4f mm (at %.3f %.3f %.3f), %zu targets corrected; largest per-frame hand step growth %.3f mm\n",
+              kSteps, worst_before * 1e3, worst_after * 1e3, worst_target.x, worst_target.y, worst_target.z, corrected,
+              worst_step_growth * 1e3);
+  EXPECT_GT(worst_before, 0.01f) << "the uncorrected refinement is known to stall on the faces";
+  EXPECT_LT(worst_after, 1e-4f);
+  EXPECT_LT(worst_step_growth, 2e-3f);
 }
 
 TEST(ReachMotion, StartsAndEndsAtRest) {
@@ -114,16 +176,20 @@ TEST(ReachMotion, StartsAndEndsAtRest) {
 }
 
 TEST(ReachMotion, ClipIsBitIdenticalToFramesAndDurationScalesToAnyRate) {
-  const ReachMotionPlan plan = plan_for({-0.25f, 1.1f, 0.3f});
-  for (double rate : {24.0, 120.0}) {
-    const std::size_t frames = reach_motion_frame_count(plan, rate);
-    EXPECT_EQ(frames, static_cast<std::size_t>(std::floor(plan.duration_seconds * rate + 1e-9)) + 1);
-    std::vector<float> clip(frames * motion::pose_float_count(6));
-    ASSERT_TRUE((ReachMotionClipJob{&plan, rate, frames, clip}.Run()));
-    motion::Pose pose(6);
-    for (std::size_t k = 0; k < frames; ++k) {
-      ASSERT_TRUE((ReachMotionFrameJob{&plan, static_cast<double>(k) / rate, pose.view()}.Run()));
-      EXPECT_TRUE(same_pose(pose, motion::PoseConstView{clip.data() + k * motion::pose_float_count(6), 6})) << k;
+  // An interior target and one on the near face (key-residual correction applied).
+  for (const Vec3& target : {Vec3(-0.25f, 1.1f, 0.3f), Vec3(-0.08f, 1.3f, 0.25f)}) {
+    const ReachMotionPlan plan = plan_for(target);
+    EXPECT_EQ(plan.corrected, target.z == 0.25f);
+    for (double rate : {24.0, 120.0}) {
+      const std::size_t frames = reach_motion_frame_count(plan, rate);
+      EXPECT_EQ(frames, static_cast<std::size_t>(std::floor(plan.duration_seconds * rate + 1e-9)) + 1);
+      std::vector<float> clip(frames * motion::pose_float_count(6));
+      ASSERT_TRUE((ReachMotionClipJob{&plan, rate, frames, clip}.Run()));
+      motion::Pose pose(6);
+      for (std::size_t k = 0; k < frames; ++k) {
+        ASSERT_TRUE((ReachMotionFrameJob{&plan, static_cast<double>(k) / rate, pose.view()}.Run()));
+        EXPECT_TRUE(same_pose(pose, motion::PoseConstView{clip.data() + k * motion::pose_float_count(6), 6})) << k;
+      }
     }
   }
 }

@@ -21,6 +21,27 @@
 // the plan: the whole motion uses it. Targets outside the grid are clamped to
 // the grid box (outside_mask) and the residual then cannot vanish.
 //
+// Key-residual correction (options.correct_key_residual, on by default). On
+// the grid's faces the query cannot follow the target out of the box: between
+// nodes the interpolated, limb-enforced hand bulges off the face (measured on
+// the default grid: up to 34 mm in front of the near face z = 0.25 m, 17 mm
+// below the top face y = 1.45 m), the query that would cancel it lies
+// outside the grid, and the clamped refinement stalls there (worst sweep
+// error 37 mm; interior targets converge to 0.01 mm). What remains of the
+// residual after the refinement is removed from the arm by a two-link
+// correction of the site segment (a line link, e.g. the forearm hanging from
+// the shoulder point by the upper arm): the elbow bends so that |hand -
+// shoulder| = |target - shoulder|, then the whole arm swings about the
+// shoulder onto the target (both rigid rotations: limb lengths stay exact).
+// Both rotations are stored in the frame of the arm's parent (the chest) and
+// applied to every frame scaled by the weight w(t): a minimum-jerk rise
+// 10 s^3 - 15 s^4 + 6 s^5 from 0 at t = 0 to 1 at the key instant and the same
+// fall to 0 at the end (w = 0 leaves the frame untouched, so the motion
+// still starts and ends at rest). The target of the correction is the
+// target clamped to the grid box. Sweep of the whole box including its faces
+// (tests/common/actions/reach_motion_test.cpp): worst key-instant error
+// below 0.01 mm with the correction.
+//
 // Determinism: IEEE add/sub/mul/div/sqrt only, FP contraction off
 // project-wide, no libm transcendental in any job, so a networked client
 // reproduces a plan and every frame bit for bit from (database, target,
@@ -42,6 +63,7 @@
 namespace interpose::actions {
 
 using motion::JobStatus;
+using motion::Quat;
 using motion::Vec3;
 
 // A reach-motion grid bound to its database, resolved once. Non-owning: the
@@ -67,6 +89,7 @@ struct ReachMotionOptions {
   bool enforce_limb_lengths = true;
   std::uint32_t max_iterations = 8;  // 0 = direct (eq. 3 coefficients at the target); <= kMaxIterations
   float tolerance_m = 1e-5f;         // > 0
+  bool correct_key_residual = true;  // two-link arm correction of the remaining residual (see above)
   static constexpr std::uint32_t kMaxIterations = 64;
 };
 
@@ -85,6 +108,13 @@ struct ReachMotionPlan {
   float direct_error_m = 0.0f;     // key-instant hand error before any correction
   float key_error_m = 0.0f;        // key-instant hand error of the plan
   Vec3 key_hand{0.0f};
+  // Key-residual correction (see above): rotations in the arm parent's frame,
+  // identity when not applied. refined_error_m: the residual it removed.
+  bool corrected = false;
+  std::size_t arm_segment = 0;  // the site segment (its descendants move with it)
+  Quat correction_bend{1.0f, 0.0f, 0.0f, 0.0f};   // about the elbow (the arm segment's origin)
+  Quat correction_swing{1.0f, 0.0f, 0.0f, 0.0f};  // about the shoulder point (the line's attach point)
+  float refined_error_m = 0.0f;  // key-instant error after the refinement, before the correction
 
   bool valid() const { return window.valid() && skeleton != nullptr; }
 };
