@@ -164,6 +164,22 @@ float family_parameter(GaitFamily family, const ClipAnalysis& analysis) {
   return 0.0f;
 }
 
+float cycle_family_parameter(GaitFamily family, const motions::CycleMotion& cycle) {
+  const Vec3 d = cycle.displacement;
+  const double horizontal = std::hypot(static_cast<double>(d.x), static_cast<double>(d.z));
+  const double duration = cycle.duration;
+  switch (family) {
+    case GaitFamily::kSpeed: return duration > 0.0 ? static_cast<float>(horizontal / duration) : 0.0f;
+    case GaitFamily::kTurn: {
+      const Quat& q = cycle.rotation;  // yaw about +y
+      const double yaw = 2.0 * std::atan2(static_cast<double>(q.y), static_cast<double>(q.w));
+      return duration > 0.0 ? static_cast<float>(std::remainder(yaw, 2.0 * std::numbers::pi) * kDeg / duration) : 0.0f;
+    }
+    case GaitFamily::kSlope: return static_cast<float>(std::atan2(static_cast<double>(d.y), horizontal) * kDeg);
+  }
+  return 0.0f;
+}
+
 std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<const CaptureClip> takes,
                                                    const CaptureGaitOptions& options, CaptureGaitReport* report,
                                                    std::string* error) {
@@ -199,7 +215,7 @@ std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<
     r.last_frame = r.analysis.last_frame;
     for (const ClipIssue& issue : r.analysis.issues)
       if (issue.trimmed) r.trims.push_back(issue.message);
-    r.parameter = family_parameter(family, r.analysis);
+    r.take_parameter = family_parameter(family, r.analysis);
     motions::Clip section = reorder(walking_section(take, r.analysis), order);
     if (family == GaitFamily::kTurn && options.straighten_turns) {
       // Straighten the walk (see the header): heading frozen at mid-section.
@@ -208,6 +224,8 @@ std::optional<motion::Database> build_capture_gait(GaitFamily family, std::span<
     }
     const auto cycle = motions::cut_cycle(ref, section, cycle_options, 0, &why);
     if (!cycle) return failed(take.file + ": " + why);
+    // The label: this cycle's own figure (plus the turn removed by straightening).
+    r.parameter = cycle_family_parameter(family, *cycle) + static_cast<float>(r.straightened_deg_s);
     const Vec3 d = cycle->displacement;
     const double heading = std::atan2(static_cast<double>(d.x), static_cast<double>(d.z));
     rotate_about_vertical(section, -heading);

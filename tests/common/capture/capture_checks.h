@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -114,6 +115,37 @@ inline void expect_plausible_midpoint(const motion::Database& database, const Ca
   const double swept = max_frame_displacement(*sweep);
   EXPECT_GT(swept, 0.0);
   EXPECT_LE(swept, data) << "sweep " << swept << " m per frame, data " << data;
+}
+
+// Plays the grid at each take's label (its cut cycle's parameter) for
+// max(4 s, 6 cycles) at 60 Hz, re-analyses the played walk with analyze_clip
+// (defaults) and returns |re-analysed - label| per take (worst last printed
+// with the take's own estimate). The played walk loops the node's
+// interpolated cycle, so this checks that labels describe what the grid
+// plays, not only that the builder stored them.
+inline std::vector<double> reanalysis_errors(const motion::Database& database, const CaptureGaitReport& report,
+                                             const std::vector<CaptureClip>& takes) {
+  std::vector<double> errors;
+  for (const CaptureClipReport& c : report.clips) {
+    std::string error;
+    synthesis::MotionWindow w;
+    const float p = c.parameter;
+    EXPECT_TRUE(synthesis::MotionWindow::Compute(database, 0, {&p, 1}, &w).ok());
+    const auto played = play_gait(database, p, p, std::max(4.0, 6.0 * w.duration), 60.0, &error);
+    EXPECT_TRUE(played) << error;
+    if (!played) return errors;
+    auto replay = make_capture("replay", database.skeleton(), *played, takes[0].feet, &error);
+    EXPECT_TRUE(replay) << error;
+    if (!replay) return errors;
+    const ClipAnalysis a = analyze_clip(*replay);
+    EXPECT_FALSE(a.rejected) << a.reject_reason;
+    const double again = family_parameter(report.family, a);
+    std::printf("%s: %s label (cut cycle) %.3f, take %.3f, played at the label re-analyses at %.3f\n",
+                c.file.c_str(), gait_parameter_name(report.family), static_cast<double>(c.parameter),
+                static_cast<double>(c.take_parameter), again);
+    errors.push_back(std::fabs(again - static_cast<double>(c.parameter)));
+  }
+  return errors;
 }
 
 }  // namespace interpose::capture::testing

@@ -103,6 +103,34 @@ TEST(CaptureGait, SlopeGridFromSyntheticTakes) {
   expect_plausible_midpoint(*db, report, takes, 0, 1);
 }
 
+// Labels are measured on the cut cycles: the grid played at a take's label
+// re-analyses to that label, for every family.
+TEST(CaptureGait, PlayedAtALabelTheGridReanalysesToTheLabel) {
+  const std::vector<capture::CaptureClip> slopes = {synthetic_take("level", {0.0, 0.0, 1.0, 5.0, 1}),
+                                                    synthetic_take("up7", {7.0, 0.0, 1.0, 5.0, 2}),
+                                                    synthetic_take("up13", {13.0, 0.0, 1.0, 5.0, 3})};
+  const std::vector<capture::CaptureClip> turns = {synthetic_take("right", {0.0, -30.0, 1.0, 5.0, 1}),
+                                                   synthetic_take("straight", {0.0, 0.0, 1.0, 5.0, 2}),
+                                                   synthetic_take("left", {0.0, 30.0, 1.0, 5.0, 3})};
+  struct Case {
+    capture::GaitFamily family;
+    const std::vector<capture::CaptureClip>* takes;
+    double tolerance;
+  };
+  const auto speeds = speed_takes();
+  for (const Case& c : {Case{capture::GaitFamily::kSlope, &slopes, 0.1}, Case{capture::GaitFamily::kTurn, &turns, 1.0},
+                        Case{capture::GaitFamily::kSpeed, &speeds, 0.01}}) {
+    SCOPED_TRACE(capture::gait_family_name(c.family));
+    std::string error;
+    capture::CaptureGaitReport report;
+    const auto db = capture::build_capture_gait(c.family, *c.takes, {}, &report, &error);
+    ASSERT_TRUE(db) << error;
+    const auto errors = capture::testing::reanalysis_errors(*db, report, *c.takes);
+    ASSERT_EQ(errors.size(), c.takes->size());
+    for (std::size_t i = 0; i < errors.size(); ++i) EXPECT_LE(errors[i], c.tolerance) << report.clips[i].file;
+  }
+}
+
 TEST(CaptureGait, RejectsMismatchedSkeletonsRejectedTakesAndEqualParameters) {
   std::string error;
   auto takes = speed_takes();

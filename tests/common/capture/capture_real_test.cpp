@@ -163,6 +163,7 @@ TEST(CaptureReal, SpeedGridFromCmu007) {
   EXPECT_NE(report.clips[0].trims[0].find("jumps"), std::string::npos);
   expect_plausible_midpoint(*db, report, t, 0, 1);
   expect_plausible_midpoint(*db, report, t, 1, 2);
+  for (double e : capture::testing::reanalysis_errors(*db, report, t)) EXPECT_LE(e, 0.02);
 }
 
 TEST(CaptureReal, TurnGridFromBandai) {
@@ -175,6 +176,7 @@ TEST(CaptureReal, TurnGridFromBandai) {
   EXPECT_EQ(db->skeleton().segment_count(), 21u);  // joint_Root dropped
   expect_plausible_midpoint(*db, report, t, 0, 1);
   expect_plausible_midpoint(*db, report, t, 1, 2);
+  for (double e : capture::testing::reanalysis_errors(*db, report, t)) EXPECT_LE(e, 2.0);
 }
 
 TEST(CaptureReal, SlopeGridFromCmu74) {
@@ -189,6 +191,10 @@ TEST(CaptureReal, SlopeGridFromCmu74) {
   expect_plausible_midpoint(*db, report, t, 0, 1);
   expect_plausible_midpoint(*db, report, t, 1, 2);
   expect_plausible_midpoint(*db, report, t, 2, 3);
+  // Labels from the cut cycles: played at a label, the grid re-analyses to it.
+  const auto errors = capture::testing::reanalysis_errors(*db, report, t);
+  ASSERT_EQ(errors.size(), t.size());
+  for (std::size_t i = 0; i < errors.size(); ++i) EXPECT_LE(errors[i], 0.5) << report.clips[i].file;
 }
 
 TEST(CaptureReal, MixedRigsAreRejected) {

@@ -29,7 +29,14 @@
 //    turn offline. That was the only way before cycle rotations existed
 //    (measured on Bandai without either: 0.37-0.47 m loop seams, the played
 //    right foot sliding ~1.2 m/s during stance).
-// The grid parameter of each take is its estimated value (irregular); the
+// The grid parameter of each take (its label) is measured on the cycle the
+// builder cuts, not on the whole take (cycle_family_parameter): playback loops
+// that cycle, so a gait synthesized at a label re-analyses (analyze_clip) to
+// the label. The take's own estimate is reported next to it
+// (take_parameter). Why: on CMU 74 the whole-section footprint fit of
+// 74_16 says 8.9 deg, its mid-ramp cut cycle climbs more steeply, and a slope
+// grid labelled by take played at 8 deg re-analysed at 11.1 deg (likewise a
+// turn grid asked for 25 deg/s walked at 31.9). Labels are irregular; the
 // builder resamples onto a regular grid over [min, max]. grid_nodes 0 picks
 // a spacing of at most 0.4 x the smallest gap between takes (2..65 nodes), so
 // that a value between two adjacent takes lies between nodes interpolated
@@ -70,7 +77,8 @@ struct CaptureClipReport {
   std::size_t source_frames = 0;
   std::size_t first_frame = 0, last_frame = 0;  // section used (source frames, inclusive)
   std::vector<std::string> trims;               // one line per trimmed range, with why
-  float parameter = 0.0f;                       // the estimated value used as the grid parameter
+  float parameter = 0.0f;                       // grid parameter: measured on the cut cycle (see above)
+  float take_parameter = 0.0f;                  // the take's estimate (family_parameter of analysis)
   ClipAnalysis analysis;
   double heading_aligned_deg = 0.0;             // rotation applied about +y
   double straightened_deg_s = 0.0;              // turn rate removed (kTurn), deg/s
@@ -88,6 +96,12 @@ struct CaptureGaitReport {
 
 // The parameter a family reads from an analysis (speed, turn rate or slope).
 float family_parameter(GaitFamily family, const ClipAnalysis& analysis);
+
+// The family's parameter of one cut cycle, as analyze_clip measures it on a
+// walk that loops the cycle: speed = horizontal displacement / duration (m/s);
+// turn rate = the cycle's heading change (rotation about +y, positive = left)
+// / duration (deg/s); slope = atan(rise / horizontal displacement) (deg).
+float cycle_family_parameter(GaitFamily family, const motions::CycleMotion& cycle);
 
 // Builds the database. Fails (nullopt, *error naming the file) on fewer than
 // two takes, a rejected take (its reason), mismatching skeletons, equal
