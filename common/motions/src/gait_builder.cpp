@@ -155,16 +155,24 @@ std::optional<BodyPoint> find_body_point(const motion::Skeleton& skeleton, const
   return std::nullopt;
 }
 
-std::vector<double> touchdown_times(const Clip& clip, const BodyPoint& foot, double speed_threshold) {
+std::vector<double> touchdown_times(const Clip& clip, const BodyPoint& foot, double speed_threshold,
+                                    double release_factor) {
   const std::size_t frames = clip.frame_count();
   std::vector<double> speed(frames, 0.0);  // speed[i]: over frames i-1 -> i, at time (i - 0.5) / rate
   for (std::size_t i = 1; i < frames; ++i)
     speed[i] = glm::length(point_at(clip.frame(i), foot) - point_at(clip.frame(i - 1), foot)) * clip.frame_rate_hz;
+  const double release = std::max(1.0, release_factor) * speed_threshold;
   std::vector<double> times;
+  bool contact = frames > 1 && speed[1] < speed_threshold;
   for (std::size_t i = 2; i < frames; ++i) {
+    if (contact) {
+      contact = !(speed[i] > release);  // lift-off only above the release speed
+      continue;
+    }
     if (!(speed[i] < speed_threshold && speed[i - 1] >= speed_threshold)) continue;
     const double f = (speed[i - 1] - speed_threshold) / (speed[i - 1] - speed[i]);
     times.push_back((static_cast<double>(i) - 1.5 + f) / clip.frame_rate_hz);
+    contact = true;
   }
   return times;
 }

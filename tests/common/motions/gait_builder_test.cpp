@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
+#include <random>
 
 #include "interpose/motion/tracker_figure.h"
 #include "interpose/motions/clip.h"
@@ -271,6 +273,74 @@ TEST(MeasureGait, MeasuresATurnFromTheHeading) {
   const auto m = motions::measure_gait(motion::tracker_figure(), turning, {}, &error);
   ASSERT_TRUE(m) << error;
   EXPECT_NEAR(m->turn_rate_deg_s, 10.0, 1.5);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace interpose;
+
+// A foot that steps once per second at 120 Hz: 0.4 s of swing (0.5 m forward,
+// smooth speed profile peaking near 2.5 m/s), 0.6 s of stance with +-1 mm of
+// seeded per-frame marker jitter on every axis (stance speeds up to ~0.6 m/s,
+// above and below the 0.3 m/s threshold many times per stance).
+motions::Clip noisy_foot(std::vector<double>* true_touchdowns) {
+  motions::Clip clip;
+  clip.name = "noisy_foot";
+  clip.segment_count = 1;
+  clip.frame_rate_hz = 120.0;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> jitter(-0.0015f, 0.0015f);
+  const int steps = 6;
+  for (int f = 0; f <= steps * 120; ++f) {
+    const double t = f / 120.0;
+    const double phase = t - std::floor(t);
+    const int step = static_cast<int>(std::floor(t));
+    double x = 0.5 * step;
+    bool stance = true;
+    if (phase < 0.4) {
+      const double s = phase / 0.4;
+      x += 0.5 * s * s * (3.0 - 2.0 * s);  // smoothstep swing
+      stance = false;
+    } else {
+      x += 0.5;
+    }
+    motion::Vec3 p(static_cast<float>(x), 0.05f, 0.0f);
+    if (stance) p += motion::Vec3(jitter(rng), jitter(rng), jitter(rng));
+    clip.append_frame().set_position(0, p);
+  }
+  for (int step = 0; step < steps; ++step) true_touchdowns->push_back(step + 0.4);
+  return clip;
+}
+
+TEST(Touchdowns, HysteresisGivesOneTouchdownPerNoisyStance) {
+  std::vector<double> truth;
+  const motions::Clip clip = noisy_foot(&truth);
+  const motions::BodyPoint foot{0, motion::Vec3(0.0f)};
+  const double threshold = 0.3;
+  const std::vector<double> plain = motions::touchdown_times(clip, foot, threshold, 1.0);
+  const std::vector<double> found = motions::touchdown_times(clip, foot, threshold);
+  std::printf("noisy foot, %zu stances: %zu touchdowns without hysteresis, %zu with (release %.1f x threshold)\n",
+              truth.size(), plain.size(), found.size(), motions::kContactReleaseFactor);
+  EXPECT_GT(plain.size(), 2 * truth.size()) << "the jitter must split stances without hysteresis";
+  ASSERT_EQ(found.size(), truth.size());
+  // Each touchdown lands where the swing slows through the threshold, just before the stance starts.
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_LE(found[i], truth[i] + 1.0 / 120.0) << i;
+    EXPECT_GE(found[i], truth[i] - 0.05) << i;
+  }
+  // Without noise hysteresis changes nothing.
+  motions::Clip clean = clip;
+  for (std::size_t f = 0; f < clean.frame_count(); ++f) {
+    motion::Vec3 p = clean.frame(f).position(0);
+    p.y = 0.05f;
+    p.z = 0.0f;
+    const double phase = f / 120.0 - std::floor(f / 120.0);
+    if (phase >= 0.4) p.x = static_cast<float>(0.5 * std::floor(f / 120.0) + 0.5);
+    clean.frame(f).set_position(0, p);
+  }
+  EXPECT_EQ(motions::touchdown_times(clean, foot, threshold), motions::touchdown_times(clean, foot, threshold, 1.0));
 }
 
 }  // namespace

@@ -119,8 +119,19 @@ struct CycleMotion {
 std::optional<CycleMotion> cut_cycle(const motion::Skeleton& skeleton, const Clip& clip, const CycleOptions& options,
                                      std::uint32_t sample_count, std::string* error);
 
-// The touchdown times of one foot point (seconds), as cut_cycle finds them.
-std::vector<double> touchdown_times(const Clip& clip, const BodyPoint& foot, double speed_threshold);
+// The touchdown times of one foot point (seconds), as cut_cycle finds them:
+// the per-frame foot speed (finite difference between consecutive frames)
+// falls below speed_threshold (m/s; the time interpolated linearly between
+// the two speed samples). Hysteresis: after a touchdown the foot counts as in
+// contact until its speed rises above release_factor x speed_threshold, and
+// no touchdown is reported before that lift-off, so stance jitter that
+// crosses the threshold several times gives one touchdown, not many. A take
+// that starts in contact (first speed below the threshold) reports no
+// touchdown until the foot has lifted off. release_factor >= 1 (1 = no
+// hysteresis, the detector before 2026-12-24); default kContactReleaseFactor.
+inline constexpr double kContactReleaseFactor = 2.0;
+std::vector<double> touchdown_times(const Clip& clip, const BodyPoint& foot, double speed_threshold,
+                                    double release_factor = kContactReleaseFactor);
 
 // What a walking take's parameter could be, measured from its trajectories
 // (for real capture, whose clips carry no slope / speed label):
