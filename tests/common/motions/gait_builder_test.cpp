@@ -343,4 +343,26 @@ TEST(Touchdowns, HysteresisGivesOneTouchdownPerNoisyStance) {
   EXPECT_EQ(motions::touchdown_times(clean, foot, threshold), motions::touchdown_times(clean, foot, threshold, 1.0));
 }
 
+// The built-in walker's takes have clean contacts: hysteresis finds the same
+// touchdowns as the plain detector, so the built-in gait grid (and the
+// default database) is unchanged by it.
+TEST(Touchdowns, HysteresisKeepsTheWalkerTouchdowns) {
+  const motions::CycleOptions options;
+  std::string error;
+  const auto left = motions::find_body_point(motion::tracker_figure(), options.left_foot, &error);
+  const auto right = motions::find_body_point(motion::tracker_figure(), options.right_foot, &error);
+  ASSERT_TRUE(left && right) << error;
+  for (std::size_t i = 0; i < std::size(motions::kWalkerSlopesDeg); ++i) {
+    const motions::Clip take =
+        motions::synthesize_walk({motions::kWalkerSlopesDeg[i], 4.0, 60.0, static_cast<std::uint32_t>(i + 1)});
+    const motion::Vec3 travel = take.frame(take.frame_count() - 1).position(0) - take.frame(0).position(0);
+    const double threshold = options.contact_speed_fraction * std::hypot(travel.x, travel.z) / take.duration();
+    for (const motions::BodyPoint& foot : {*left, *right}) {
+      const auto found = motions::touchdown_times(take, foot, threshold);
+      EXPECT_GE(found.size(), 3u);
+      EXPECT_EQ(found, motions::touchdown_times(take, foot, threshold, 1.0)) << motions::kWalkerSlopesDeg[i];
+    }
+  }
+}
+
 }  // namespace
