@@ -11,10 +11,13 @@ add_library(interpose_client
 )
 add_library(interpose::client ALIAS interpose_client)
 target_include_directories(interpose_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(interpose_client PUBLIC interpose::wire interpose::motion Boost::headers spdlog::spdlog Threads::Threads)
+# The motion runtimes only (actions pulls in reach, synthesis and writing);
+# never a builder library: a client receives its database.
+target_link_libraries(interpose_client PUBLIC interpose::wire interpose::motion interpose::actions Boost::headers spdlog::spdlog
+  Threads::Threads)
 
 add_executable(interpose-bots src/bots_main.cpp)
 target_link_libraries(interpose-bots PRIVATE interpose::client Boost::program_options)
 
 add_executable(interpose-client src/client_main.cpp)
-target_link_libraries(interpose-client PRIVATE interpose::client Boost::program_options)
+target_link_libraries(interpose-client PRIVATE interpose::client interpose::bvh Boost::program_options)

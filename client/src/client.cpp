@@ -201,8 +201,7 @@ void Client::handle(pb::Envelope& envelope) {
     case pb::Envelope::kUpdate: {
       AvatarReplica& r = room_[envelope.update().avatar()];
       r.avatar = envelope.update().avatar();
-      r.has_update = true;
-      r.update.Swap(envelope.mutable_update());  // no copy; the envelope is parsed into again
+      replace_update(r, envelope.mutable_update());  // no copy; the envelope is parsed into again
       ++stats_.updates_received;
       if (on_update) on_update(r.update);
       break;
@@ -324,15 +323,10 @@ bool Client::finish_database(std::string bytes, bool from_cache) {
   database_ = std::make_shared<const motion::Database>(std::move(*database));
   database_id_ = manifest_.id();
   synthesizer_ = std::make_unique<Synthesizer>(*database_);
-  for (auto& [kind, handler] : extra_handlers_) synthesizer_->set_handler(kind, handler);
+  for (auto& [id, replica] : room_) replica.prepared = replica.prepared_previous = {};  // prepared for the old database
   stats_.database_ready = std::chrono::steady_clock::now();
   join();
   return true;
-}
-
-void Client::set_synthesis_handler(pb::ParameterUpdate::KindCase kind, Synthesizer::Handler handler) {
-  extra_handlers_.emplace_back(kind, handler);
-  if (synthesizer_) synthesizer_->set_handler(kind, std::move(handler));
 }
 
 void Client::join() {
@@ -349,10 +343,15 @@ void Client::handle_joined(const pb::Joined& joined) {
   for (const pb::ParameterUpdate& u : joined.snapshot()) {
     AvatarReplica& r = room_[u.avatar()];
     r.avatar = u.avatar();
-    r.has_update = true;
-    r.update = u;
+    pb::ParameterUpdate copy = u;
+    replace_update(r, &copy);
   }
-  room_[avatar_].avatar = avatar_;
+  AvatarReplica& self = room_[avatar_];
+  self.avatar = avatar_;
+  if (own_update_) {  // our replica survives the reconnect, so the resumed motion continues from it
+    pb::ParameterUpdate copy = *own_update_;
+    replace_update(self, &copy);
+  }
   state_ = ClientState::kJoined;
   stats_.joined = std::chrono::steady_clock::now();
   backoff_ = options_.reconnect_min;
@@ -379,7 +378,7 @@ void Client::handle_checksum(const pb::PoseChecksum& checksum) {
 
 // ---- API ----------------------------------------------------------------------
 
-bool Client::send_update(pb::ParameterUpdate update, std::string* error) {
+bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPlacement placement) {
   if (state_ != ClientState::kJoined) {
     if (error) *error = std::string("cannot send an update while ") + to_string(state_);
     return false;
@@ -393,16 +392,27 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error) {
     const double now = clock_.synchronized() ? server_time_ms() : 0.0;
     update.set_start_ms(static_cast<std::uint64_t>(std::max(1.0, now)) + options_.start_lead_ms);
   }
+  AvatarReplica& self = room_[avatar_];
+  self.avatar = avatar_;
+  if (placement == SendPlacement::kContinue && synthesizer_ && self.has_update) {
+    std::string why;
+    if (const PreparedMotion* current = prepared(self, false, &why)) {
+      std::optional<double> heading;
+      if (update.has_anchor()) heading = static_cast<double>(update.anchor().heading_cdeg()) / 100.0;
+      pb::Anchor anchor;
+      if (!synthesizer_->continuation_anchor(*current, static_cast<double>(update.start_ms()), update, heading, &anchor,
+                                             error))
+        return false;
+      *update.mutable_anchor() = anchor;
+    }
+  }
   pb::Envelope envelope;
   *envelope.mutable_update() = update;
   send(envelope);
   ++stats_.updates_sent;
   update.set_avatar(avatar_);
   own_update_ = update;
-  AvatarReplica& self = room_[avatar_];
-  self.avatar = avatar_;
-  self.has_update = true;
-  self.update = std::move(update);
+  replace_update(self, &update);
   return true;
 }
 
@@ -426,12 +436,42 @@ bool Client::send_checksum(std::uint32_t avatar, std::uint64_t time_ms, std::str
 
 double Client::server_time_ms() const { return clock_.server_time_us(local_us()) / 1000.0; }
 
-motion::JobStatus Client::synthesize(std::uint32_t avatar, double time_ms, motion::PoseView out) const {
+motion::JobStatus Client::synthesize(std::uint32_t avatar, double time_ms, motion::PoseView out,
+                                     std::string* detail) const {
   if (!synthesizer_) return motion::JobStatus::Fail("client: no database yet");
   const auto it = room_.find(avatar);
   if (it == room_.end()) return motion::JobStatus::Fail("client: no such avatar in the room");
-  if (!it->second.has_update) return motion::JobStatus::Fail("client: the avatar has sent no parameters yet");
-  return synthesizer_->synthesize(it->second.update, time_ms, out);
+  const AvatarReplica& replica = it->second;
+  if (!replica.has_update) return motion::JobStatus::Fail("client: the avatar has sent no parameters yet");
+  const bool previous = replica.has_previous && time_ms < static_cast<double>(replica.update.start_ms());
+  const PreparedMotion* motion = prepared(replica, previous, detail);
+  if (!motion) return motion::JobStatus::Fail("client: the avatar's update cannot be synthesized (see the detail)");
+  return synthesizer_->evaluate(*motion, time_ms, out);
+}
+
+void Client::replace_update(AvatarReplica& replica, pb::ParameterUpdate* update) {
+  if (replica.has_update) {
+    replica.previous.Swap(&replica.update);
+    replica.prepared_previous = std::move(replica.prepared);
+    replica.has_previous = true;
+  }
+  replica.update.Swap(update);
+  replica.has_update = true;
+  replica.prepared = {};
+}
+
+const PreparedMotion* Client::prepared(const AvatarReplica& replica, bool previous, std::string* error) const {
+  AvatarReplica::Prepared& p = previous ? replica.prepared_previous : replica.prepared;
+  if (!p.ready) {
+    p.ready = true;
+    if (!synthesizer_->prepare(previous ? replica.previous : replica.update, &p.motion, &p.error) && p.error.empty())
+      p.error = "cannot be prepared";
+  }
+  if (!p.error.empty()) {
+    if (error) *error = p.error;
+    return nullptr;
+  }
+  return &p.motion;
 }
 
 void Client::ping() {

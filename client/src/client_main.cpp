@@ -1,14 +1,18 @@
 // interpose-client: a headless simulation client. Drives its avatar from a
 // scenario, synthesizes every avatar of the room at --fps, exchanges pose
-// checksums with the others, and prints a summary. Logic: the library.
+// checksums with the others, optionally records the whole room to BVH (one
+// file per avatar, --record DIR), and prints a summary. Logic: the library.
 #include <chrono>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <random>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/program_options.hpp>
 #include <spdlog/spdlog.h>
 
+#include "interpose/bvh/export.h"
 #include "interpose/client/client.h"
 #include "interpose/client/scenario.h"
 
@@ -18,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   client::ClientOptions o;
-  std::string scenario_name = "mixed", cache_dir, log_level = "warn";
+  std::string scenario_name = "mixed", cache_dir, log_level = "warn", record_dir;
   double duration_s = 10, change_s = 2, fps = 30, checksum_s = 1;
   std::uint32_t seed = 1;
   po::options_description options("interpose-client options");
@@ -29,12 +33,13 @@ int main(int argc, char** argv) {
       ("name", po::value(&o.name)->default_value("interpose-client"), "client name (server logs)")
       ("auth-token", po::value(&o.auth_token), "auth token")
       ("cache-dir", po::value(&cache_dir), "database cache (default: $XDG_CACHE_HOME/interpose)")
-      ("scenario", po::value(&scenario_name)->default_value(scenario_name), "reach | wave | walk | write | mixed")
+      ("scenario", po::value(&scenario_name)->default_value(scenario_name), client::Scenario::Names())
       ("seed", po::value(&seed)->default_value(seed), "scenario seed")
       ("change-s", po::value(&change_s)->default_value(change_s), "seconds between parameter changes")
       ("fps", po::value(&fps)->default_value(fps), "synthesis rate for every avatar")
       ("checksum-s", po::value(&checksum_s)->default_value(checksum_s), "seconds between pose checksums (0: none)")
       ("duration-s", po::value(&duration_s)->default_value(duration_s), "run time")
+      ("record", po::value(&record_dir), "record every avatar's synthesized motion at --fps to DIR/avatar_<id>.bvh")
       ("log-level", po::value(&log_level)->default_value(log_level), "spdlog level");
   po::variables_map vm;
   try {
@@ -66,6 +71,12 @@ int main(int argc, char** argv) {
   Clock::time_point next_frame = start, next_change = start, next_checksum = start + seconds(checksum_s);
   std::uint64_t poses = 0, unsupported = 0, frames = 0;
   double first_pose_ms = -1;
+  std::string last_failure;
+  motion::Pose pose;
+  // Recording: every avatar's poses from its first synthesized frame on; a
+  // frame it cannot be synthesized in repeats its last pose, so the take
+  // stays at --fps.
+  std::map<std::uint32_t, std::vector<motion::Pose>> recording;
   while (Clock::now() < end) {
     io.restart();
     io.run_until(std::min(next_frame, end));
@@ -81,15 +92,24 @@ int main(int argc, char** argv) {
     }
     if (now >= next_frame) {
       ++frames;
-      motion::Pose pose(c.database()->skeleton().segment_count());
+      if (pose.segment_count() != c.database()->skeleton().segment_count())
+        pose = motion::Pose(c.database()->skeleton().segment_count());
       const double t = c.server_time_ms();
       for (const auto& [id, avatar] : c.room()) {
         if (!avatar.has_update) continue;
-        if (c.synthesize(id, t, pose.view())) {
+        std::string detail;
+        const motion::JobStatus s = c.synthesize(id, t, pose.view(), &detail);
+        if (s) {
           ++poses;
           if (first_pose_ms < 0) first_pose_ms = std::chrono::duration<double, std::milli>(now - start).count();
         } else {
           ++unsupported;
+          last_failure = detail.empty() ? s.error : detail;
+        }
+        if (!record_dir.empty()) {
+          std::vector<motion::Pose>& take = recording[id];
+          if (s) take.push_back(pose);
+          else if (!take.empty()) take.push_back(take.back());
         }
       }
       next_frame += frame;
@@ -108,18 +128,35 @@ int main(int argc, char** argv) {
       next_checksum = now + seconds(checksum_s);
     }
   }
+  std::size_t recorded = 0;
+  if (!record_dir.empty() && c.database()) {
+    std::error_code ec;
+    std::filesystem::create_directories(record_dir, ec);
+    for (const auto& [id, take] : recording) {
+      if (take.empty()) continue;
+      const std::filesystem::path file = std::filesystem::path(record_dir) / ("avatar_" + std::to_string(id) + ".bvh");
+      std::string error;
+      if (bvh::save_bvh(file, c.database()->skeleton(), take, 1.0 / fps, {}, &error)) {
+        ++recorded;
+      } else {
+        std::cerr << "interpose-client: recording " << file << ": " << error << "\n";
+      }
+    }
+  }
   const auto& s = c.stats();
   std::cout << "client " << o.name << " avatar " << c.avatar() << " state " << client::to_string(c.state()) << "\n"
             << "database bytes received " << s.database_bytes_received << " (from cache: " << s.databases_from_cache
             << ", corrupted chunks " << s.chunks_corrupted << ")\n"
             << "updates sent " << s.updates_sent << ", received " << s.updates_received << "; room "
             << c.room().size() << " avatars\n"
-            << "frames " << frames << ", poses synthesized " << poses << ", not synthesizable (no runtime yet) "
-            << unsupported << ", first pose after " << first_pose_ms << " ms\n"
+            << "frames " << frames << ", poses synthesized " << poses << ", failed " << unsupported
+            << (last_failure.empty() ? std::string() : " (last: " + last_failure + ")") << ", first pose after "
+            << first_pose_ms << " ms\n"
             << "pose checksums: matched " << s.checksums_matched << ", mismatched " << s.checksums_mismatched
             << ", unverifiable " << s.checksums_unverifiable << "\n"
             << "clock offset " << c.clock().offset_us() / 1000.0 << " ms, round trip " << c.clock().round_trip_us()
             << " us; errors " << s.errors_received << ", warnings " << s.warnings_received << "\n";
+  if (!record_dir.empty()) std::cout << "recorded " << recorded << " avatars to " << record_dir << "\n";
   c.stop();
-  return c.stats().checksums_mismatched == 0 && s.errors_received == 0 ? 0 : 1;
+  return c.stats().checksums_mismatched == 0 && s.errors_received == 0 && unsupported == 0 ? 0 : 1;
 }

@@ -81,6 +81,25 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
   }
 
   const IntRange coordinate{-config.max_coordinate_mm, config.max_coordinate_mm};
+  if (update->has_anchor()) {
+    pb::Anchor* anchor = update->mutable_anchor();
+    std::int32_t v = anchor->x_mm();
+    clamp_into(&v, coordinate, "anchor x", "mm", &warnings);
+    anchor->set_x_mm(v);
+    v = anchor->y_mm();
+    clamp_into(&v, coordinate, "anchor y", "mm", &warnings);
+    anchor->set_y_mm(v);
+    v = anchor->z_mm();
+    clamp_into(&v, coordinate, "anchor z", "mm", &warnings);
+    anchor->set_z_mm(v);
+    v = anchor->heading_cdeg();
+    clamp_into(&v, {-18000, 18000}, "anchor heading", "cdeg", &warnings);
+    anchor->set_heading_cdeg(v);
+    if (anchor->phase_q16() > 0xffffu) {
+      result.error = "anchor phase_q16 = " + std::to_string(anchor->phase_q16()) + " is outside [0, 65535]";
+      return result;
+    }
+  }
   switch (update->kind_case()) {
     case pb::ParameterUpdate::kReachPose:
       result.error = validate_reach(database, "reach_pose", update->mutable_reach_pose(), &warnings);
@@ -96,9 +115,6 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
         slope_range = axis_range(grid->grid.axis(0), 100.0);  // walk grid dimension 0: slope in degrees
       clamp_into(&slope, slope_range, "walk slope", "cdeg", &warnings);
       walk->set_slope_cdeg(slope);
-      std::int32_t heading = walk->heading_cdeg();
-      clamp_into(&heading, {-18000, 18000}, "walk heading", "cdeg", &warnings);
-      walk->set_heading_cdeg(heading);
       break;
     }
     case pb::ParameterUpdate::kWrite: {
@@ -151,9 +167,23 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
       std::int32_t v = helix->centre_x_mm();
       clamp_into(&v, coordinate, "helix centre x", "mm", &warnings);
       helix->set_centre_x_mm(v);
+      v = helix->centre_y_mm();
+      clamp_into(&v, coordinate, "helix centre y", "mm", &warnings);
+      helix->set_centre_y_mm(v);
       v = helix->centre_z_mm();
       clamp_into(&v, coordinate, "helix centre z", "mm", &warnings);
       helix->set_centre_z_mm(v);
+      v = helix->axis_heading_cdeg();
+      clamp_into(&v, {-18000, 18000}, "helix axis heading", "cdeg", &warnings);
+      helix->set_axis_heading_cdeg(v);
+      const std::uint32_t turns = helix->turns_cturn();
+      const std::uint32_t turns_clamped = std::clamp<std::uint32_t>(turns, 1, kMaxHelixTurnsCturn);
+      if (turns_clamped != turns) {
+        warnings.push_back({pb::WARNING_PARAMETER_CLAMPED, "helix turns " + std::to_string(turns) +
+                                                               " cturn is outside [1, " +
+                                                               std::to_string(kMaxHelixTurnsCturn) + "]; clamped"});
+        helix->set_turns_cturn(turns_clamped);
+      }
       const std::uint32_t r = helix->radius_mm();
       const std::uint32_t rc = std::clamp<std::uint32_t>(r, 1, static_cast<std::uint32_t>(config.max_coordinate_mm));
       if (rc != r) {

@@ -1,3 +1,6 @@
 interpose_add_test(interpose_client_synthesis_test SOURCES synthesis_test.cpp LIBS interpose::client interpose::server)
-interpose_add_test(interpose_client_test SOURCES client_test.cpp LIBS interpose::client interpose::server LABEL integration)
+interpose_add_test(interpose_client_test SOURCES client_test.cpp LIBS interpose::client interpose::server interpose::catalog
+  LABEL integration)
 interpose_add_test(interpose_client_load_test SOURCES load_generator_test.cpp LIBS interpose::client interpose::server LABEL integration)
+interpose_add_test(interpose_client_avatar_synthesis_test SOURCES avatar_synthesis_test.cpp
+  LIBS interpose::client interpose::catalog interpose::test_allocation_counter)

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "client_test_support.h"
+#include "interpose/catalog/default_database.h"
+#include "interpose/client/scenario.h"
 #include "interpose/wire/digest.h"
 #include "interpose/wire/quantize.h"
 
@@ -129,8 +131,9 @@ TEST(Client, DamagedCacheEntryIsReplacedByADownload) {
 
 class Room : public ::testing::Test {
  protected:
+  virtual std::shared_ptr<const server::DistributedDatabase> database() { return test_database(); }
   void SetUp() override {
-    server_ = std::make_unique<TestServer>();
+    server_ = std::make_unique<TestServer>(test_config(), database());
     a_ = make("a");
     b_ = make("b");
   }
@@ -224,6 +227,81 @@ TEST_F(Room, SendingBeforeJoiningAndEmptyUpdatesAreRefused) {
   EXPECT_NE(error.find("idle"), std::string::npos) << error;
   EXPECT_FALSE(a_->send_update(pb::ParameterUpdate{}, &error));
   EXPECT_NE(error.find("no parameter kind"), std::string::npos);
+}
+
+// The embedded default database: every parameter kind has its runtime.
+class DefaultRoom : public Room {
+ protected:
+  std::shared_ptr<const server::DistributedDatabase> database() override {
+    static const std::shared_ptr<const server::DistributedDatabase> shared = [] {
+      std::string error;
+      auto built = catalog::build_default_database(nullptr, &error);
+      EXPECT_TRUE(built) << error;
+      auto out = server::DistributedDatabase::Create(std::move(*built), {"default", "embedded", "tests"}, 32 * 1024, &error);
+      EXPECT_TRUE(out) << error;
+      return out;
+    }();
+    return shared;
+  }
+};
+
+// A's own synthesis of itself, B's replica and a late joiner's agree to the
+// bit through a sequence of every kind, each continuing from the last.
+TEST_F(DefaultRoom, EveryKindIsBitIdenticalOnEveryClientThroughContinuations) {
+  client::Scenario scenario("mixed", 3);
+  const std::size_t segments = a_->database()->skeleton().segment_count();
+  std::unique_ptr<client::Client> late;
+  for (int change = 0; change < 8; ++change) {
+    const std::uint64_t before = b_->stats().updates_received;
+    pb::ParameterUpdate update = scenario.next(*a_->database());
+    const auto kind = update.kind_case();
+    send(*a_, std::move(update));
+    ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received > before; }));
+    if (change == 4) late = make("late");  // joins mid-sequence: snapshot only, no history
+    const pb::ParameterUpdate& mine = a_->room().at(a_->avatar()).update;
+    EXPECT_EQ(b_->room().at(a_->avatar()).update.SerializeAsString(), mine.SerializeAsString());
+    // Before the start the previous motion still plays; after it, the new one.
+    for (double t : {-20.0, 0.0, 450.0, 1800.0}) {
+      const double time_ms = static_cast<double>(mine.start_ms()) + t;
+      motion::Pose local(segments), remote(segments), joined(segments);
+      std::string detail;
+      ASSERT_TRUE(a_->synthesize(a_->avatar(), time_ms, local.view(), &detail)) << "change " << change << ": " << detail;
+      ASSERT_TRUE(b_->synthesize(a_->avatar(), time_ms, remote.view(), &detail)) << detail;
+      EXPECT_TRUE(bit_identical(local, remote)) << "change " << change << " kind " << kind << " t " << t;
+      EXPECT_EQ(motion::validate_pose(local.view()), nullptr);
+      if (late && t >= 0.0) {
+        ASSERT_TRUE(late->synthesize(a_->avatar(), time_ms, joined.view(), &detail)) << detail;
+        EXPECT_TRUE(bit_identical(local, joined)) << "late joiner, change " << change << " t " << t;
+      }
+    }
+  }
+  std::string error;
+  ASSERT_TRUE(b_->send_checksum(a_->avatar(), static_cast<std::uint64_t>(a_->server_time_ms()), &error)) << error;
+  ASSERT_TRUE(run_until(io_, [&] { return a_->stats().checksums_matched == 1; }));
+  EXPECT_EQ(a_->stats().checksums_mismatched, 0u);
+}
+
+// A walk whose slope changes keeps going from where the avatar is, as every client sees it.
+TEST_F(DefaultRoom, WalkChangesContinueFromTheAvatarsPosition) {
+  pb::ParameterUpdate walk;
+  walk.mutable_walk()->set_slope_cdeg(0);
+  send(*a_, walk);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));
+  const std::size_t segments = a_->database()->skeleton().segment_count();
+  // Change the slope 1.5 s of walking later (a start time in the past is within the server's lag bound).
+  const std::uint64_t change_ms = a_->room().at(a_->avatar()).update.start_ms() + 1500;
+  walk.mutable_walk()->set_slope_cdeg(800);
+  walk.set_start_ms(change_ms);
+  send(*a_, walk);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 2; }));
+  const pb::ParameterUpdate& seen = b_->room().at(a_->avatar()).update;
+  EXPECT_TRUE(seen.has_anchor());
+  EXPECT_GT(seen.anchor().z_mm(), 1000);  // it had walked forward
+  EXPECT_GT(seen.anchor().phase_q16(), 0u);
+  motion::Pose before(segments), after(segments);
+  ASSERT_TRUE(b_->synthesize(a_->avatar(), static_cast<double>(change_ms) - 0.001, before.view()));
+  ASSERT_TRUE(b_->synthesize(a_->avatar(), static_cast<double>(change_ms), after.view()));
+  EXPECT_LT(glm::length(before.position(0) - after.position(0)), 0.002f);
 }
 
 TEST(ClientReconnect, ResumesWithoutDownloadingAgain) {

@@ -53,23 +53,25 @@ TEST(Synthesis, IsAPureFunction) {
   EXPECT_EQ(std::memcmp(a.view().floats().data(), b.view().floats().data(), a.view().floats().size_bytes()), 0);
 }
 
-TEST(Synthesis, UnsupportedKindsFailNamingTheKindAndHandlersPlugIn) {
-  client::Synthesizer synthesizer(db());
+TEST(Synthesis, KindsWhoseGridTheDatabaseLacksFailNamingTheGrid) {
+  // The demo database holds "reach" and "wave" only.
+  const client::Synthesizer synthesizer(db());
+  motion::Pose out(db().skeleton().segment_count());
   pb::ParameterUpdate walk;
   walk.mutable_walk()->set_slope_cdeg(500);
-  motion::Pose out(db().skeleton().segment_count());
-  const motion::JobStatus status = synthesizer.synthesize(walk, 0.0, out.view());
-  ASSERT_FALSE(status);
-  EXPECT_NE(std::string(status.error).find("walk"), std::string::npos);
-  EXPECT_FALSE(synthesizer.synthesize(pb::ParameterUpdate{}, 0.0, out.view()));
-
-  synthesizer.set_handler(pb::ParameterUpdate::kWalk, [](const motion::Database& d, const pb::ParameterUpdate&,
-                                                         double, motion::PoseView pose) {
-    const float p[3] = {-0.3f, 1.2f, 0.35f};
-    return client::synthesize_grid(d, 0, p, 0.0, pose);
-  });
-  EXPECT_TRUE(synthesizer.has_handler(pb::ParameterUpdate::kWalk));
-  EXPECT_TRUE(synthesizer.synthesize(walk, 0.0, out.view()));
+  std::string detail;
+  EXPECT_FALSE(synthesizer.synthesize(walk, 0.0, out.view(), &detail));
+  EXPECT_NE(detail.find("'walk'"), std::string::npos) << detail;
+  pb::ParameterUpdate reach;
+  reach.mutable_reach_motion()->set_y_mm(1200);
+  EXPECT_FALSE(synthesizer.synthesize(reach, 0.0, out.view(), &detail));
+  EXPECT_NE(detail.find("reach_motion"), std::string::npos) << detail;
+  EXPECT_FALSE(synthesizer.synthesize(pb::ParameterUpdate{}, 0.0, out.view(), &detail));
+  EXPECT_NE(detail.find("no parameter kind"), std::string::npos) << detail;
+  // What it has still works.
+  pb::ParameterUpdate pose;
+  pose.mutable_reach_pose()->set_y_mm(1200);
+  EXPECT_TRUE(synthesizer.synthesize(pose, 0.0, out.view()));
 }
 
 TEST(Synthesis, BadInputIsRejected) {

@@ -76,7 +76,7 @@ TEST(Framing, TypicalParameterMessagesFit24BytesOnTheWire) {
   EXPECT_LE(wire::encode_frame(generic).size(), 24u);
   pb::Envelope walk;
   walk.mutable_update()->mutable_walk()->set_slope_cdeg(-1250);
-  walk.mutable_update()->mutable_walk()->set_heading_cdeg(17999);
+  walk.mutable_update()->mutable_anchor()->set_heading_cdeg(17999);
   walk.mutable_update()->set_avatar(16383);
   walk.mutable_update()->set_start_ms(3'600'000);
   EXPECT_LE(wire::encode_frame(walk).size(), 24u);

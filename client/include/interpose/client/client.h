@@ -81,6 +81,25 @@ struct AvatarReplica {
   std::uint32_t avatar = 0;
   bool has_update = false;
   pb::ParameterUpdate update;  // current parameters (server-validated for others)
+  // The update before `update`: still played until update.start_ms (a change
+  // is sent a little ahead of its start, see ClientOptions::start_lead_ms).
+  bool has_previous = false;
+  pb::ParameterUpdate previous;
+  // Playback state, prepared from the updates on their first synthesis (not
+  // on receipt: a load generator receives far more updates than it renders).
+  struct Prepared {
+    bool ready = false;
+    PreparedMotion motion;
+    std::string error;  // why it could not be prepared
+  };
+  mutable Prepared prepared, prepared_previous;
+};
+
+// How send_update places the motion in the world.
+enum class SendPlacement : std::uint8_t {
+  kContinue,  // where the avatar is now: root position kept, and a walk's phase; heading from the update's anchor
+              // when it has one, else the current heading
+  kAsGiven,   // the update's own anchor (absent: the origin)
 };
 
 class Client {
@@ -100,17 +119,17 @@ class Client {
   const motion::Database* database() const { return database_.get(); }
   const std::string& database_id() const { return database_id_; }
   const Synthesizer* synthesizer() const { return synthesizer_.get(); }
-  // Plug-in point for kinds whose runtime lives elsewhere (reach motion,
-  // walk, write, ...); applied now and after every database (re)load.
-  void set_synthesis_handler(pb::ParameterUpdate::KindCase kind, Synthesizer::Handler handler);
 
   // Every avatar of the room, this client's own included.
   const std::unordered_map<std::uint32_t, AvatarReplica>& room() const { return room_; }
 
   // Sends a parameter change (requires joined()). start_ms 0 becomes the
   // estimated server now + start_lead_ms, so this client and every other
-  // render the same phase. The update becomes this avatar's replica state.
-  bool send_update(pb::ParameterUpdate update, std::string* error);
+  // render the same phase. With SendPlacement::kContinue the anchor is computed
+  // so that the motion continues from the avatar's pose at the start
+  // (Synthesizer::continuation_anchor). The update becomes this avatar's
+  // replica state.
+  bool send_update(pb::ParameterUpdate update, std::string* error, SendPlacement placement = SendPlacement::kContinue);
   // Sends the digest of this client's synthesis of `avatar` at time_ms.
   bool send_checksum(std::uint32_t avatar, std::uint64_t time_ms, std::string* error);
 
@@ -118,8 +137,12 @@ class Client {
   double server_time_ms() const;
   const ClockSync& clock() const { return clock_; }
 
-  // Pose of `avatar` at server time `time_ms` from its replicated parameters.
-  motion::JobStatus synthesize(std::uint32_t avatar, double time_ms, motion::PoseView out) const;
+  // Pose of `avatar` at server time `time_ms` from its replicated parameters
+  // (the previous ones before the current update's start). Prepares an
+  // update on its first use (allocates then); otherwise never allocates.
+  // *detail (optional) says why an update could not be prepared.
+  motion::JobStatus synthesize(std::uint32_t avatar, double time_ms, motion::PoseView out,
+                               std::string* detail = nullptr) const;
 
   const ClientStats& stats() const { return stats_; }
   const std::vector<pb::Error>& errors() const { return errors_; }
@@ -142,6 +165,8 @@ class Client {
   void join();
   void handle_joined(const pb::Joined& joined);
   void handle_checksum(const pb::PoseChecksum& checksum);
+  void replace_update(AvatarReplica& replica, pb::ParameterUpdate* update);  // swaps *update in
+  const PreparedMotion* prepared(const AvatarReplica& replica, bool previous, std::string* error) const;
   void send(const pb::Envelope& envelope);
   void do_write();
   void ping();
@@ -171,7 +196,6 @@ class Client {
   std::string database_id_;
   std::shared_ptr<const motion::Database> database_;
   std::unique_ptr<Synthesizer> synthesizer_;
-  std::vector<std::pair<pb::ParameterUpdate::KindCase, Synthesizer::Handler>> extra_handlers_;
 
   std::uint32_t avatar_ = 0;
   std::unordered_map<std::uint32_t, AvatarReplica> room_;

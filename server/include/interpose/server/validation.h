@@ -5,7 +5,8 @@
 // [now - max_start_lag_ms, now + max_start_lead_ms]). Values outside the
 // database grid's range are clamped and reported as warnings; structurally
 // wrong updates (no kind, unknown grid, wrong value count, empty text) are
-// rejected with an error. Quantized integers cannot be non-finite; clients
+// rejected with an error. The Anchor's position and heading are clamped
+// like any coordinate; a phase beyond 65535 is an error. Quantized integers cannot be non-finite; clients
 // reject non-finite floats when they quantize (wire/quantize.h).
 
 #include <cstdint>
@@ -17,6 +18,9 @@
 #include "interpose/wire/protocol.h"
 
 namespace interpose::server {
+
+// Helix.turns_cturn range: [1, this] (a hand path of up to 20 turns).
+inline constexpr std::uint32_t kMaxHelixTurnsCturn = 2000;
 
 struct ValidationWarning {
   pb::WarningCode code = pb::WARNING_UNSPECIFIED;

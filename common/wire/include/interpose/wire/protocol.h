@@ -10,7 +10,8 @@
 namespace interpose::wire {
 
 // Sent in Hello and Welcome; a server closes a client whose version differs.
-inline constexpr std::uint32_t kProtocolVersion = 1;
+// 2: Anchor on every update (walk heading moved there), Helix in 3-D.
+inline constexpr std::uint32_t kProtocolVersion = 2;
 
 // Name of the database grid that ReachPose / ReachMotion targets address: a
 // 3-dimensional grid over a site's position (x, y, z in metres).
