@@ -3,9 +3,10 @@
 # default database:
 #  1. `interpose demo`: local synthesis (reach poses, a slope-sweep walk);
 #  2. the networked product as real processes on loopback: one interpose-server,
-#     three headless interpose-client processes (reach, walk, write scenarios,
-#     each with a cold database cache) and a few dozen bots in one room for
-#     about fifteen seconds; then what each reported.
+#     four headless interpose-client processes (reach-motion, walk, write and
+#     mixed scenarios, each with a cold database cache; the mixed one records
+#     the whole room to BVH under build/demo-recording/) and a few dozen bots
+#     in one room for about fifteen seconds; then what each reported.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -26,7 +27,7 @@ cleanup() {
 trap cleanup EXIT
 
 echo
-echo "== network demo: server + 3 clients + $bots bots on loopback for ${seconds}s =="
+echo "== network demo: server + 4 clients + $bots bots on loopback for ${seconds}s =="
 "$bin/server/interpose-server" --address 127.0.0.1 --port 0 --stats-ms 5000 >"$work/server.log" 2>&1 &
 server_pid=$!
 port=""
@@ -39,10 +40,16 @@ done
 [[ -n "$port" ]] || { cat "$work/server.log"; echo "demo: server did not start listening"; exit 1; }
 grep -m1 "event=listening" "$work/server.log"
 
+scenarios=(reach-motion walk write mixed)
+recording=build/demo-recording
+rm -rf "$recording"
 client_pids=()
-for scenario in reach walk write; do
+for scenario in "${scenarios[@]}"; do
+  record=()
+  [[ $scenario == mixed ]] && record=(--record "$recording")
   "$bin/client/interpose-client" --port "$port" --room demo --name "client-$scenario" --scenario "$scenario" \
-    --duration-s "$seconds" --checksum-s 1 --cache-dir "$work/cache-$scenario" >"$work/client-$scenario.txt" 2>&1 &
+    --duration-s "$seconds" --checksum-s 1 --cache-dir "$work/cache-$scenario" "${record[@]}" \
+    >"$work/client-$scenario.txt" 2>&1 &
   client_pids+=($!)
 done
 bots_ok=0
@@ -53,14 +60,15 @@ for pid in "${client_pids[@]}"; do wait "$pid" || clients_ok=1; done
 kill -INT "$server_pid" && wait "$server_pid" || true
 server_pid=""
 
-for scenario in reach walk write; do
+for scenario in "${scenarios[@]}"; do
   echo; echo "-- interpose-client ($scenario scenario)"; cat "$work/client-$scenario.txt"
 done
 echo; echo "-- interpose-bots"; cat "$work/bots.txt"
 echo; echo "-- interpose-server (last stats)"; grep "event=stats" "$work/server.log" | tail -n 1 || true
 echo
 if [[ $clients_ok -eq 0 && $bots_ok -eq 0 ]]; then
-  echo "demo: every client's pose checksums agreed; no errors"
+  echo "demo: every client synthesized every avatar and their pose checksums agreed; no errors"
+  echo "demo: the room, as the mixed client saw it, is in $recording/ (one BVH per avatar, for Blender or any BVH viewer)"
 else
   echo "demo: a client or the bots reported a problem (see above)"; exit 1
 fi
