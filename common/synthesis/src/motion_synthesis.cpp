@@ -16,12 +16,19 @@ using motion::detail::Level;
 using motion::detail::v8f;
 using motion::detail::v8i;
 
-// Time blend of one block of one corner motion, left unnormalized for the
-// first pyramid level to absorb. Positions: a + alpha (b - a), b first
-// shifted by the corner's cycle displacement (`shift`, zero in the padding
-// lanes) when kShift (the wrap interval of a cycle). Orientations: nlerp
-// along the shortest arc,
-//   q = n / m,   n = a + alpha (s b - a),   s = sign(a.b),
+// Time blend of one block of one corner motion (samples a and b), for the
+// first pyramid level. b is first shifted by the corner's cycle displacement
+// (zero in the padding lanes) when kShift (the wrap interval of a cycle).
+// Positions are linear in the samples, so the time lerp and the first
+// level's lerp along dimension 0 are one weighted sum: the corner returns
+// w_a a + w_b b with its dimension-0 weight folded in ((1 - u0) or u0 times
+// (1 - alpha) and alpha), and the first level adds the pair: 7 operations
+// per component of a pair where time lerps and the core's lerp took 9; the
+// upper levels lerp as the core does. Orientations, left unnormalized for
+// the first level to absorb: nlerp along the shortest arc,
+//   q = n / m,   n = (1 - alpha) a + s alpha b,   s = sign(a.b),
+// (the sign flip applied once, to alpha: 3 operations per component where
+// a + alpha (s b - a) took 4),
 // returned as n and inv_length ~ 1 / m. For unit a, b the length is exactly
 // m = sqrt(1 - x) with x = 2 alpha (1 - alpha) (1 - |a.b|); 1 / m is the
 // series 1 + x / 2 + 3 x^2 / 8 (truncation error 5 x^3 / 16 + ...):
@@ -29,7 +36,8 @@ using motion::detail::v8i;
 // degrees apart, length error 2e-6), and it costs three multiplies and adds
 // instead of a square root and a division. Whatever length error remains only
 // scales the operands of the next pyramid level; the pyramid output is
-// renormalized. At alpha = 0, n is a and inv_length 1, bit for bit.
+// renormalized. An exact sample time (alpha = 0) does not come here: it is
+// the static pyramid on that sample (exact_sample_block).
 struct BlendedCorner {
   Block n;
   v8f inv_length;
@@ -62,21 +70,39 @@ INTERPOSE_PYRAMID_INLINE void rotate_block(const v8f* r, Block& b) {
   b.q[0] = qx, b.q[1] = qy, b.q[2] = qz, b.q[3] = qw;
 }
 
+// What one frame needs besides the window: the two samples around the
+// instant, the blend factor between them and the weights derived from it,
+// broadcast.
+struct TimeBlend {
+  std::size_t offset0 = 0;  // float offset of sample index0 in a corner's motion
+  std::size_t offset1 = 0;  // and of index1
+  v8f alpha;
+  v8f beta;     // 1 - alpha
+  v8f series1;  // k / 2 with k = 2 alpha (1 - alpha)
+  v8f series2;  // 3 k^2 / 8
+  // Position weights of the samples of a dimension-0 lower (2k) and upper
+  // (2k + 1) corner: (1 - u0) (1 - alpha), (1 - u0) alpha, u0 (1 - alpha), u0 alpha.
+  v8f lower0, lower1, upper0, upper1;
+};
+
 template <bool kShift, bool kRotate>
-INTERPOSE_PYRAMID_INLINE BlendedCorner time_blend(const float* a_data, const float* b_data, v8f alpha, v8f blend_k,
-                                                  const NextCycle& next) {
+INTERPOSE_PYRAMID_INLINE BlendedCorner time_blend(const float* a_data, const float* b_data, const TimeBlend& blend,
+                                                  v8f position_a, v8f position_b, const NextCycle& next) {
   const Block a = motion::detail::load_block(a_data);
   Block b = motion::detail::load_block(b_data);
   if constexpr (kRotate) rotate_block(next.rotation, b);
   if constexpr (kShift)
     for (std::size_t c = 0; c < 3; ++c) b.p[c] += next.displacement[c];
   BlendedCorner out;
-  for (std::size_t c = 0; c < 3; ++c) out.n.p[c] = a.p[c] + alpha * (b.p[c] - a.p[c]);
+  for (std::size_t c = 0; c < 3; ++c) out.n.p[c] = position_a * a.p[c] + position_b * b.p[c];
   const v8f dot = motion::detail::dot4(a.q, b.q);
   const v8i sign = motion::detail::sign_bits(dot);
-  for (std::size_t c = 0; c < 4; ++c) out.n.q[c] = a.q[c] + alpha * (motion::detail::flip_sign(b.q[c], sign) - a.q[c]);
-  const v8f x = blend_k * (1.0f - motion::detail::flip_sign(dot, sign));
-  out.inv_length = 1.0f + x * (0.5f + x * 0.375f);
+  const v8f signed_alpha = motion::detail::flip_sign(blend.alpha, sign);
+  for (std::size_t c = 0; c < 4; ++c) out.n.q[c] = blend.beta * a.q[c] + signed_alpha * b.q[c];
+  // x = k z with k = 2 alpha (1 - alpha), z = 1 - |a.b|:
+  // 1 + x / 2 + 3 x^2 / 8 = 1 + z (k / 2 + (3 k^2 / 8) z).
+  const v8f z = 1.0f - motion::detail::flip_sign(dot, sign);
+  out.inv_length = 1.0f + z * (blend.series1 + z * blend.series2);
   return out;
 }
 
@@ -84,24 +110,18 @@ INTERPOSE_PYRAMID_INLINE BlendedCorner time_blend(const float* a_data, const flo
 // time-blended corners, their normalization folded in: the operands are
 // n_a / m_a and n_b / m_b, so their dot product is (n_a . n_b) / (m_a m_b)
 // and the weights w0 / m_a, w1 / m_b apply to n_a, n_b. Two multiplies per
-// corner instead of scaling its four components. At alpha = 0 (both
-// inv_length exactly 1) this is the core's interpolate() bit for bit.
+// corner instead of scaling its four components. Positions: the pair's
+// weighted sum (see time_blend).
 INTERPOSE_PYRAMID_INLINE Block interpolate_blended(const BlendedCorner& a, const BlendedCorner& b, const Level& level) {
   const v8f dot = motion::detail::dot4(a.n.q, b.n.q) * (a.inv_length * b.inv_length);
   motion::detail::SlerpWeights w = motion::detail::slerp_weights(dot, level);
   w.w0 = w.w0 * a.inv_length;
   w.w1 = w.w1 * b.inv_length;
-  return motion::detail::combine(a.n, b.n, w, level);
+  Block out;
+  for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.n.p[c] + b.n.p[c];
+  motion::detail::combine_orientations(a.n.q, b.n.q, w, out.q);
+  return out;
 }
-
-// What one frame needs besides the window: the two samples around the
-// instant and the blend factor between them, broadcast.
-struct TimeBlend {
-  std::size_t offset0 = 0;  // float offset of sample index0 in a corner's motion
-  std::size_t offset1 = 0;  // and of index1
-  v8f alpha;
-  v8f blend_k;  // 2 alpha (1 - alpha)
-};
 
 // The corner's next-cycle transform in the block's active lanes; the padding
 // lanes get the identity (they stay neutral).
@@ -123,9 +143,7 @@ INTERPOSE_PYRAMID_INLINE void next_cycle_rows(const motion::MotionGrid& grid, st
 
 // The motion core's pyramid (detail/pyramid_kernel.h) of one block whose
 // first level time-blends each corner motion, then interpolates each corner
-// pair along dimension 0 with the core's pairwise arithmetic. At an
-// exact sample time (alpha 0) the blend is the identity and the frame equals
-// PyramidJob on those samples bit for bit (tested). The corners are samples
+// pair along dimension 0 with the core's pairwise arithmetic. The corners are samples
 // of a Database (validated by Database::Create), so the core's raw-corner
 // checks are not repeated.
 template <bool kShift, bool kRotate>
@@ -142,10 +160,20 @@ INTERPOSE_PYRAMID_INLINE Block frame_block(const MotionWindow& window, const Lev
     const float* a = window.corner_motion[2 * k] + block_offset;
     const float* b = window.corner_motion[2 * k + 1] + block_offset;
     const BlendedCorner ta =
-        time_blend<kShift, kRotate>(a + blend.offset0, a + blend.offset1, blend.alpha, blend.blend_k, next[0]);
+        time_blend<kShift, kRotate>(a + blend.offset0, a + blend.offset1, blend, blend.lower0, blend.lower1, next[0]);
     const BlendedCorner tb =
-        time_blend<kShift, kRotate>(b + blend.offset0, b + blend.offset1, blend.alpha, blend.blend_k, next[1]);
+        time_blend<kShift, kRotate>(b + blend.offset0, b + blend.offset1, blend, blend.upper0, blend.upper1, next[1]);
     return interpolate_blended(ta, tb, levels[0]);
+  });
+}
+
+// At an exact sample time the frame is the static pyramid on that sample of
+// the corner motions: PyramidJob's arithmetic (without its input checks), bit
+// for bit (tested), and no time blend to pay for.
+INTERPOSE_PYRAMID_INLINE Block exact_sample_block(const MotionWindow& window, const Level* levels, std::size_t offset) {
+  return motion::detail::reduce_block(window.weights.dimensions, levels, [&](std::size_t k) INTERPOSE_PYRAMID_LAMBDA {
+    return motion::detail::interpolate(motion::detail::load_block(window.corner_motion[2 * k] + offset),
+                                       motion::detail::load_block(window.corner_motion[2 * k + 1] + offset), levels[0]);
   });
 }
 
@@ -156,11 +184,29 @@ INTERPOSE_PYRAMID_INLINE void synthesize_impl(const MotionWindow& window, double
                                               motion::PoseView output) {
   const motion::MotionGrid& grid = *window.grid;
   const motion::SampleLookup at = motion::lookup_sample(normalized_time, grid.sample_count, grid.sample_policy());
+  if (at.alpha == 0.0f) {
+    Level levels[motion::kMaxGridDimensions];
+    motion::detail::broadcast_levels(window.weights, levels);
+    for (std::size_t blk = 0; blk < motion::block_count(window.segment_count); ++blk) {
+      Block root = exact_sample_block(window, levels, at.index0 * window.floats_per_pose + blk * kBlockFloats);
+      motion::detail::normalize_orientations(root);
+      motion::detail::store_block(output.data + blk * kBlockFloats, root);
+    }
+    return;
+  }
   TimeBlend blend;
   blend.offset0 = at.index0 * window.floats_per_pose;
   blend.offset1 = at.index1 * window.floats_per_pose;
   blend.alpha = motion::detail::splat(at.alpha);
-  blend.blend_k = motion::detail::splat(2.0f * at.alpha * (1.0f - at.alpha));
+  blend.beta = motion::detail::splat(1.0f - at.alpha);
+  const float k = 2.0f * at.alpha * (1.0f - at.alpha);
+  blend.series1 = motion::detail::splat(0.5f * k);
+  blend.series2 = motion::detail::splat(0.375f * k * k);
+  const float u0 = window.weights.u[0];
+  blend.lower0 = motion::detail::splat((1.0f - u0) * (1.0f - at.alpha));
+  blend.lower1 = motion::detail::splat((1.0f - u0) * at.alpha);
+  blend.upper0 = motion::detail::splat(u0 * (1.0f - at.alpha));
+  blend.upper1 = motion::detail::splat(u0 * at.alpha);
   // The wrap interval of a cycle blends towards sample 0 of the next cycle.
   const bool shift_next = grid.kind == motion::MotionKind::kCycle && at.index1 < at.index0 &&
                           !(grid.cycle_displacements.empty() && grid.cycle_rotations.empty());

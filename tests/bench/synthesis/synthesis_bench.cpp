@@ -73,6 +73,20 @@ void BM_MotionFrame_p3_31seg(benchmark::State& state) {
 }
 BENCHMARK(BM_MotionFrame_p3_31seg);
 
+// The same instant every call (between two samples): the frame's arithmetic
+// on L1-resident samples, as the static pose benchmark reads one sample.
+void BM_MotionFrameSameInstant_p3_31seg(benchmark::State& state) {
+  const synthesis::MotionWindow window = trilinear_window(state);
+  motion::Pose out(window.segment_count);
+  const synthesis::MotionFrameJob job{&window, 0.4567 * window.duration, out.view()};
+  for (auto _ : state) {
+    if (!job.Run()) state.SkipWithError("run");
+    benchmark::DoNotOptimize(out.view().data);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_MotionFrameSameInstant_p3_31seg);
+
 // Window lookup + weights + duration (once per parameter change).
 void BM_MotionWindowCompute_p3(benchmark::State& state) {
   synthesis::MotionWindow window;

@@ -126,11 +126,16 @@ INTERPOSE_PYRAMID_INLINE SlerpWeights slerp_weights(v8f dot, const Level& level)
   return {estrin(level.c0, y, y2, y4), flip_sign(estrin(level.c1, y, y2, y4), sign)};
 }
 
+// Orientation rows w0 a + w1 b (common/synthesis combines positions its own way).
+INTERPOSE_PYRAMID_INLINE void combine_orientations(const v8f* a, const v8f* b, const SlerpWeights& w, v8f* out) {
+  for (std::size_t c = 0; c < 4; ++c) out[c] = w.w0 * a[c] + w.w1 * b[c];
+}
+
 // Positions lerped with the level's coefficient, orientations w0 a + w1 b.
 INTERPOSE_PYRAMID_INLINE Block combine(const Block& a, const Block& b, const SlerpWeights& w, const Level& level) {
   Block out;
   for (std::size_t c = 0; c < 3; ++c) out.p[c] = a.p[c] + level.u * (b.p[c] - a.p[c]);
-  for (std::size_t c = 0; c < 4; ++c) out.q[c] = w.w0 * a.q[c] + w.w1 * b.q[c];
+  combine_orientations(a.q, b.q, w, out.q);
   return out;
 }
 
