@@ -24,17 +24,29 @@ IntRange axis_range(const motion::GridAxis& axis, double scale) {
   return {lo, hi};
 }
 
-// Clamps *value into range; on change appends a warning naming what.
+// The clamp of v into range; on change appends a warning naming what.
+std::int64_t clamped(std::int64_t v, IntRange range, const std::string& what, const char* unit,
+                     std::vector<ValidationWarning>* warnings) {
+  const std::int64_t c = std::clamp(v, range.lo, range.hi);
+  if (c != v)
+    warnings->push_back({pb::WARNING_PARAMETER_CLAMPED, what + " = " + std::to_string(v) + " " + unit +
+                                                            " is outside [" + std::to_string(range.lo) + ", " +
+                                                            std::to_string(range.hi) + "]; clamped to " +
+                                                            std::to_string(c)});
+  return c;
+}
+
 void clamp_into(std::int32_t* value, IntRange range, const std::string& what, const char* unit,
                 std::vector<ValidationWarning>* warnings) {
-  const std::int64_t v = *value;
-  const std::int64_t c = std::clamp(v, range.lo, range.hi);
-  if (c == v) return;
-  *value = static_cast<std::int32_t>(c);
-  warnings->push_back({pb::WARNING_PARAMETER_CLAMPED, what + " = " + std::to_string(v) + " " + unit +
-                                                          " is outside [" + std::to_string(range.lo) + ", " +
-                                                          std::to_string(range.hi) + "]; clamped to " +
-                                                          std::to_string(c)});
+  *value = static_cast<std::int32_t>(clamped(*value, range, what, unit, warnings));
+}
+
+// Clamps one integer field of a generated message in place, by its getter and setter.
+template <typename Message, typename T>
+void clamp_field(Message* message, T (Message::*get)() const, void (Message::*set)(T), IntRange range,
+                 const std::string& what, const char* unit, std::vector<ValidationWarning>* warnings) {
+  const std::int64_t v = (message->*get)();
+  if (const std::int64_t c = clamped(v, range, what, unit, warnings); c != v) (message->*set)(static_cast<T>(c));
 }
 
 template <typename Target>
@@ -43,13 +55,12 @@ std::string validate_reach(const motion::Database& database, const char* kind, T
   const motion::MotionGrid* grid = database.find_grid(wire::kReachGridName);
   if (!grid || grid->grid.dimensions() != 3)
     return std::string(kind) + ": the database has no 3-dimensional '" + wire::kReachGridName + "' grid";
-  std::int32_t x = target->x_mm(), y = target->y_mm(), z = target->z_mm();
-  clamp_into(&x, axis_range(grid->grid.axis(0), 1000.0), std::string(kind) + " x", "mm", warnings);
-  clamp_into(&y, axis_range(grid->grid.axis(1), 1000.0), std::string(kind) + " y", "mm", warnings);
-  clamp_into(&z, axis_range(grid->grid.axis(2), 1000.0), std::string(kind) + " z", "mm", warnings);
-  target->set_x_mm(x);
-  target->set_y_mm(y);
-  target->set_z_mm(z);
+  clamp_field(target, &Target::x_mm, &Target::set_x_mm, axis_range(grid->grid.axis(0), 1000.0), std::string(kind) + " x",
+              "mm", warnings);
+  clamp_field(target, &Target::y_mm, &Target::set_y_mm, axis_range(grid->grid.axis(1), 1000.0), std::string(kind) + " y",
+              "mm", warnings);
+  clamp_field(target, &Target::z_mm, &Target::set_z_mm, axis_range(grid->grid.axis(2), 1000.0), std::string(kind) + " z",
+              "mm", warnings);
   return {};
 }
 
@@ -81,20 +92,14 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
   }
 
   const IntRange coordinate{-config.max_coordinate_mm, config.max_coordinate_mm};
+  constexpr IntRange kHeading{-18000, 18000};
   if (update->has_anchor()) {
     pb::Anchor* anchor = update->mutable_anchor();
-    std::int32_t v = anchor->x_mm();
-    clamp_into(&v, coordinate, "anchor x", "mm", &warnings);
-    anchor->set_x_mm(v);
-    v = anchor->y_mm();
-    clamp_into(&v, coordinate, "anchor y", "mm", &warnings);
-    anchor->set_y_mm(v);
-    v = anchor->z_mm();
-    clamp_into(&v, coordinate, "anchor z", "mm", &warnings);
-    anchor->set_z_mm(v);
-    v = anchor->heading_cdeg();
-    clamp_into(&v, {-18000, 18000}, "anchor heading", "cdeg", &warnings);
-    anchor->set_heading_cdeg(v);
+    clamp_field(anchor, &pb::Anchor::x_mm, &pb::Anchor::set_x_mm, coordinate, "anchor x", "mm", &warnings);
+    clamp_field(anchor, &pb::Anchor::y_mm, &pb::Anchor::set_y_mm, coordinate, "anchor y", "mm", &warnings);
+    clamp_field(anchor, &pb::Anchor::z_mm, &pb::Anchor::set_z_mm, coordinate, "anchor z", "mm", &warnings);
+    clamp_field(anchor, &pb::Anchor::heading_cdeg, &pb::Anchor::set_heading_cdeg, kHeading, "anchor heading", "cdeg",
+                &warnings);
     if (anchor->phase_q16() > 0xffffu) {
       result.error = "anchor phase_q16 = " + std::to_string(anchor->phase_q16()) + " is outside [0, 65535]";
       return result;
@@ -136,65 +141,30 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
         }
       if (!result.error.empty()) break;
       pb::BoardPose* board = write->mutable_board();
-      std::int32_t v = board->x_mm();
-      clamp_into(&v, coordinate, "write board x", "mm", &warnings);
-      board->set_x_mm(v);
-      v = board->y_mm();
-      clamp_into(&v, coordinate, "write board y", "mm", &warnings);
-      board->set_y_mm(v);
-      v = board->z_mm();
-      clamp_into(&v, coordinate, "write board z", "mm", &warnings);
-      board->set_z_mm(v);
-      v = board->heading_cdeg();
-      clamp_into(&v, {-18000, 18000}, "write board heading", "cdeg", &warnings);
-      board->set_heading_cdeg(v);
-      v = board->tilt_cdeg();
-      clamp_into(&v, {-9000, 9000}, "write board tilt", "cdeg", &warnings);
-      board->set_tilt_cdeg(v);
-      const std::uint32_t h = write->letter_height_mm();
-      const std::uint32_t hc = std::clamp<std::uint32_t>(h, 1, config.max_letter_height_mm);
-      if (hc != h) {
-        warnings.push_back({pb::WARNING_PARAMETER_CLAMPED, "write letter height " + std::to_string(h) +
-                                                               " mm is outside [1, " +
-                                                               std::to_string(config.max_letter_height_mm) +
-                                                               "]; clamped"});
-        write->set_letter_height_mm(hc);
-      }
+      using B = pb::BoardPose;
+      clamp_field(board, &B::x_mm, &B::set_x_mm, coordinate, "write board x", "mm", &warnings);
+      clamp_field(board, &B::y_mm, &B::set_y_mm, coordinate, "write board y", "mm", &warnings);
+      clamp_field(board, &B::z_mm, &B::set_z_mm, coordinate, "write board z", "mm", &warnings);
+      clamp_field(board, &B::heading_cdeg, &B::set_heading_cdeg, kHeading, "write board heading", "cdeg", &warnings);
+      clamp_field(board, &B::tilt_cdeg, &B::set_tilt_cdeg, {-9000, 9000}, "write board tilt", "cdeg", &warnings);
+      clamp_field(write, &pb::Write::letter_height_mm, &pb::Write::set_letter_height_mm, {1, config.max_letter_height_mm},
+                  "write letter height", "mm", &warnings);
       break;
     }
     case pb::ParameterUpdate::kHelix: {
       pb::Helix* helix = update->mutable_helix();
-      std::int32_t v = helix->centre_x_mm();
-      clamp_into(&v, coordinate, "helix centre x", "mm", &warnings);
-      helix->set_centre_x_mm(v);
-      v = helix->centre_y_mm();
-      clamp_into(&v, coordinate, "helix centre y", "mm", &warnings);
-      helix->set_centre_y_mm(v);
-      v = helix->centre_z_mm();
-      clamp_into(&v, coordinate, "helix centre z", "mm", &warnings);
-      helix->set_centre_z_mm(v);
-      v = helix->axis_heading_cdeg();
-      clamp_into(&v, {-18000, 18000}, "helix axis heading", "cdeg", &warnings);
-      helix->set_axis_heading_cdeg(v);
-      const std::uint32_t turns = helix->turns_cturn();
-      const std::uint32_t turns_clamped = std::clamp<std::uint32_t>(turns, 1, kMaxHelixTurnsCturn);
-      if (turns_clamped != turns) {
-        warnings.push_back({pb::WARNING_PARAMETER_CLAMPED, "helix turns " + std::to_string(turns) +
-                                                               " cturn is outside [1, " +
-                                                               std::to_string(kMaxHelixTurnsCturn) + "]; clamped"});
-        helix->set_turns_cturn(turns_clamped);
-      }
-      const std::uint32_t r = helix->radius_mm();
-      const std::uint32_t rc = std::clamp<std::uint32_t>(r, 1, static_cast<std::uint32_t>(config.max_coordinate_mm));
-      if (rc != r) {
-        warnings.push_back({pb::WARNING_PARAMETER_CLAMPED,
-                            "helix radius " + std::to_string(r) + " mm is outside [1, " +
-                                std::to_string(config.max_coordinate_mm) + "]; clamped"});
-        helix->set_radius_mm(rc);
-      }
-      v = helix->rise_mm_per_turn();
-      clamp_into(&v, coordinate, "helix rise per turn", "mm", &warnings);
-      helix->set_rise_mm_per_turn(v);
+      using H = pb::Helix;
+      clamp_field(helix, &H::centre_x_mm, &H::set_centre_x_mm, coordinate, "helix centre x", "mm", &warnings);
+      clamp_field(helix, &H::centre_y_mm, &H::set_centre_y_mm, coordinate, "helix centre y", "mm", &warnings);
+      clamp_field(helix, &H::centre_z_mm, &H::set_centre_z_mm, coordinate, "helix centre z", "mm", &warnings);
+      clamp_field(helix, &H::axis_heading_cdeg, &H::set_axis_heading_cdeg, kHeading, "helix axis heading", "cdeg",
+                  &warnings);
+      clamp_field(helix, &H::turns_cturn, &H::set_turns_cturn, {1, kMaxHelixTurnsCturn}, "helix turns", "cturn",
+                  &warnings);
+      clamp_field(helix, &H::radius_mm, &H::set_radius_mm, {1, config.max_coordinate_mm}, "helix radius", "mm",
+                  &warnings);
+      clamp_field(helix, &H::rise_mm_per_turn, &H::set_rise_mm_per_turn, coordinate, "helix rise per turn", "mm",
+                  &warnings);
       break;
     }
     case pb::ParameterUpdate::kIdle:
