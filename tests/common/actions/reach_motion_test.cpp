@@ -66,7 +66,7 @@ TEST(ReachMotion, HitsTheTargetAtTheKeyInstant) {
     return t.z >= lo.z + 0.05f && t.z <= hi.z - 0.01f && t.x >= lo.x + 0.01f && t.x <= hi.x - 0.01f &&
            t.y >= lo.y + 0.01f && t.y <= hi.y - 0.01f;
   };
-  std::vector<float> direct, refined, interior;
+  std::vector<float> direct, refined, interior, refinement_only;
   std::uint32_t worst_iterations = 0;
   std::size_t converged = 0;
   for (const Vec3& t : targets) {
@@ -74,6 +74,7 @@ TEST(ReachMotion, HitsTheTargetAtTheKeyInstant) {
     ASSERT_FALSE(plan.outside_mask);
     direct.push_back(plan.direct_error_m);
     refined.push_back(plan.key_error_m);
+    refinement_only.push_back(plan.refined_error_m);
     if (interior_target(t)) {
       interior.push_back(plan.key_error_m);
       worst_iterations = std::max(worst_iterations, plan.iterations);
@@ -89,12 +90,15 @@ TEST(ReachMotion, HitsTheTargetAtTheKeyInstant) {
   std::sort(direct.begin(), direct.end());
   std::sort(refined.begin(), refined.end());
   std::sort(interior.begin(), interior.end());
-  std::printf("key-instant hand error, %zu targets in the grid box: direct median %.2f mm, max %.2f mm; refined "
-              "(limbs enforced, <= 8 iterations) median %.4f mm, p95 %.3f mm, max %.2f mm, converged (0.01 mm) %.1f%%; "
-              "%zu interior targets (>= 5 cm from the near face, 1 cm from the others): refined max %.4f mm, iterations max %u\n",
-              targets.size(), direct[direct.size() / 2] * 1e3, direct.back() * 1e3, refined[refined.size() / 2] * 1e3,
-              refined[refined.size() * 95 / 100] * 1e3, refined.back() * 1e3, 100.0 * converged / targets.size(),
-              interior.size(), interior.back() * 1e3, worst_iterations);
+  std::sort(refinement_only.begin(), refinement_only.end());
+  std::printf("key-instant hand error, %zu targets in the grid box: direct median %.2f mm, max %.2f mm; Broyden "
+              "refinement alone (limbs enforced, <= 8 iterations) p95 %.3f mm, max %.2f mm; with the key-residual "
+              "correction median %.4f mm, p95 %.4f mm, max %.4f mm, converged (0.01 mm) %.1f%%; "
+              "%zu interior targets (>= 5 cm from the near face, 1 cm from the others): max %.4f mm, iterations max %u\n",
+              targets.size(), direct[direct.size() / 2] * 1e3, direct.back() * 1e3,
+              refinement_only[refinement_only.size() * 95 / 100] * 1e3, refinement_only.back() * 1e3,
+              refined[refined.size() / 2] * 1e3, refined[refined.size() * 95 / 100] * 1e3, refined.back() * 1e3,
+              100.0 * converged / targets.size(), interior.size(), interior.back() * 1e3, worst_iterations);
   EXPECT_GT(direct.back(), 0.01f) << "sparse data: the direct motion should miss by centimetres somewhere";
   EXPECT_LT(refined[refined.size() / 2], 1e-5f);
   EXPECT_LT(interior.back(), 1e-4f) << "refined key-instant error must be far below 1 mm in the interior";
