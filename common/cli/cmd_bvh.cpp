@@ -104,19 +104,15 @@ std::string number(double v) {
 
 int run_positions(const std::vector<std::string>& args) {
   po::options_description options("interpose bvh positions FILE --frames LIST [--json]");
-  options.add_options()("help,h", "this help")("file", po::value<std::string>(), "BVH file")(
+  options.add_options()("file", po::value<std::string>(), "BVH file")(
       "frames", po::value<std::string>()->default_value("0"), "frames: comma list of N, A-B or 'last'")(
       "json", po::bool_switch(), "JSON output");
   add_import_options(options);
   po::positional_options_description positional;
   positional.add("file", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
+  const auto parsed = interpose::cli::parse_arguments(args, options, positional);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("file")) throw std::runtime_error("missing FILE (see --help)");
   const Loaded loaded = load(vm["file"].as<std::string>(), vm);
   const interpose::bvh::Clip& clip = loaded.clip;
@@ -182,17 +178,13 @@ int run_positions(const std::vector<std::string>& args) {
 
 int run_info(const std::vector<std::string>& args) {
   po::options_description options("interpose bvh info FILE");
-  options.add_options()("help,h", "this help")("file", po::value<std::string>(), "BVH file");
+  options.add_options()("file", po::value<std::string>(), "BVH file");
   add_import_options(options);
   po::positional_options_description positional;
   positional.add("file", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
+  const auto parsed = interpose::cli::parse_arguments(args, options, positional);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("file")) throw std::runtime_error("missing FILE (see --help)");
   const Loaded loaded = load(vm["file"].as<std::string>(), vm);
   const auto& clip = loaded.clip;
@@ -223,20 +215,16 @@ int run_info(const std::vector<std::string>& args) {
 
 int run_convert(const std::vector<std::string>& args) {
   po::options_description options("interpose bvh convert IN OUT");
-  options.add_options()("help,h", "this help")("in", po::value<std::string>(), "BVH file to read")(
+  options.add_options()("in", po::value<std::string>(), "BVH file to read")(
       "out", po::value<std::string>(), "BVH file to write")("order", po::value<std::string>()->default_value("zxy"),
                                                              "Euler order of the output: zxy | zyx")(
       "units-per-metre", po::value<float>()->default_value(1.0f), "output units per metre (1 = m, 100 = cm)");
   add_import_options(options);
   po::positional_options_description positional;
   positional.add("in", 1).add("out", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
+  const auto parsed = interpose::cli::parse_arguments(args, options, positional);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("in") || !vm.count("out")) throw std::runtime_error("need IN and OUT (see --help)");
   const Loaded loaded = load(vm["in"].as<std::string>(), vm);
   interpose::bvh::ExportOptions export_options;

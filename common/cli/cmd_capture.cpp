@@ -63,7 +63,7 @@ int run_analyze(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   capture::LoadOptions load;
   capture::AnalysisOptions analysis;
-  options.add_options()("help,h", "this help")("file", po::value(&files), "BVH walking takes")(
+  options.add_options()("file", po::value(&files), "BVH walking takes")(
       "json", po::bool_switch(), "JSON output")("left-foot", po::value(&load.feet.left), "left foot joint or site name")(
       "right-foot", po::value(&load.feet.right), "right foot joint or site name")(
       "walk-speed", po::value(&analysis.walk_speed_m_s)->default_value(analysis.walk_speed_m_s),
@@ -74,13 +74,9 @@ int run_analyze(const std::vector<std::string>& args) {
       "analysis rate of the walking section, Hz (0: the take's)");
   po::positional_options_description positional;
   positional.add("file", -1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  const auto parsed = interpose::cli::parse_arguments(args, options, positional);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (files.empty()) throw std::invalid_argument("give one or more BVH files");
   const bool json = vm["json"].as<bool>();
   if (json) std::cout << "[";
@@ -136,7 +132,7 @@ int run_gait(const std::vector<std::string>& args) {
   double cycles = 3.0, fps = 60.0;
   capture::LoadOptions load;
   capture::CaptureGaitOptions gait;
-  options.add_options()("help,h", "this help")("file", po::value(&files), "BVH walking takes")(
+  options.add_options()("file", po::value(&files), "BVH walking takes")(
       "by", po::value(&by)->required(), "grid parameter: speed | turn | slope")(
       "out-bvh", po::value(&out_dir)->required(), "output directory for the synthesized BVH")(
       "at", po::value<double>(), "parameter value to synthesize (default: halfway between the two lowest takes)")(
@@ -148,13 +144,9 @@ int run_gait(const std::vector<std::string>& args) {
       "--by turn: straighten the takes instead of storing per-cycle rotations");
   po::positional_options_description positional;
   positional.add("file", -1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  const auto parsed = interpose::cli::parse_arguments(args, options, positional);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   const auto family = capture::parse_gait_family(by);
   if (!family) throw std::invalid_argument("--by must be speed, turn or slope, got '" + by + "'");
   if (files.size() < 2) throw std::invalid_argument("give at least two BVH takes");

@@ -31,15 +31,9 @@ const char* kind_name(interpose::motion::MotionKind kind) {
 int run_demo(const std::vector<std::string>& args) {
   po::options_description options("interpose demo");
   double walk_seconds = 4.0;
-  options.add_options()("help,h", "this help")(
+  options.add_options()(
       "walk-seconds", po::value<double>(&walk_seconds)->default_value(4.0), "length of the slope-sweep walk, s");
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << options;
-    return 0;
-  }
+  if (!interpose::cli::parse_arguments(args, options)) return 0;
   if (!(walk_seconds > 0.0 && walk_seconds <= 600.0)) throw std::invalid_argument("--walk-seconds must be in (0, 600]");
 
   std::string error;

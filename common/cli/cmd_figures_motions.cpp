@@ -357,14 +357,8 @@ void writing_figure(const Context& c, const std::filesystem::path& dir) {
 int run_figures_motions(const std::vector<std::string>& args) {
   po::options_description options("interpose figures motions");
   std::string out;
-  options.add_options()("help,h", "this help")("out", po::value(&out)->required(), "output directory (created if missing)");
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  options.add_options()("out", po::value(&out)->required(), "output directory (created if missing)");
+  if (!interpose::cli::parse_arguments(args, options)) return 0;
   const std::filesystem::path dir(out);
   std::filesystem::create_directories(dir);
   std::string error;

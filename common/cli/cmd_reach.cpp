@@ -47,17 +47,6 @@ Stats stats(std::vector<float> v) {
   return s;
 }
 
-po::variables_map parse(const std::vector<std::string>& args, po::options_description& options, const char* usage) {
-  options.add_options()("help,h", "this help");
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << usage << "\n" << options << "\n";
-  }
-  return vm;
-}
-
 struct Mode {
   const char* name;
   bool limbs;
@@ -65,14 +54,15 @@ struct Mode {
 };
 
 int run_eval(const std::vector<std::string>& args) {
-  po::options_description options("eval reach options");
+  po::options_description options("usage: interpose eval reach [--json] [--targets N] [--seed S]");
   options.add_options()("json", "machine-readable output")(
       "targets", po::value<std::size_t>()->default_value(3000), "random targets inside the grid")(
       "seed", po::value<unsigned>()->default_value(1), "seed of the random targets")(
       "iterations", po::value<std::uint32_t>()->default_value(4), "bound of the iterative accuracy mode")(
       "tolerance-mm", po::value<float>()->default_value(0.1f), "hand tolerance of the iterative mode, mm");
-  const po::variables_map vm = parse(args, options, "usage: interpose eval reach [--json] [--targets N] [--seed S]");
-  if (vm.count("help")) return 0;
+  const auto parsed = interpose::cli::parse_arguments(args, options);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   const std::size_t count = vm["targets"].as<std::size_t>();
   if (count == 0) throw std::runtime_error("--targets must be > 0");
   const std::uint32_t iterations = vm["iterations"].as<std::uint32_t>();
@@ -293,10 +283,11 @@ void stick_figure(Svg& svg, const Svg::Panel& p, interpose::motion::PoseConstVie
 }
 
 int run_figures(const std::vector<std::string>& args) {
-  po::options_description options("figures reach options");
+  po::options_description options("usage: interpose figures reach --out DIR");
   options.add_options()("out", po::value<std::string>(), "output directory (created if missing)");
-  const po::variables_map vm = parse(args, options, "usage: interpose figures reach --out DIR");
-  if (vm.count("help")) return 0;
+  const auto parsed = interpose::cli::parse_arguments(args, options);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("out")) throw std::runtime_error("--out DIR is required");
   const std::filesystem::path dir = vm["out"].as<std::string>();
   std::filesystem::create_directories(dir);

@@ -96,18 +96,6 @@ void write_outputs(const motion::Skeleton& skeleton, const std::vector<motion::P
   if (!out) throw std::runtime_error("error writing '" + csv_path + "'");
 }
 
-po::variables_map parse(const std::vector<std::string>& args, po::options_description& options) {
-  options.add_options()("help,h", "this help");
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return vm;
-  }
-  po::notify(vm);
-  return vm;
-}
-
 std::string outside_text(std::uint32_t mask) {
   std::string s;
   for (int d = 0; d < 3; ++d)
@@ -125,8 +113,7 @@ int run_synth_reach(const std::vector<std::string>& args) {
       ("iterations", po::value(&iterations)->default_value(8), "key-instant accuracy iterations (0 = direct)")
       ("bvh", po::value(&bvh_path)->required(), "output BVH file")
       ("csv", po::value(&csv_path), "optional CSV of world joint positions");
-  const po::variables_map vm = parse(args, options);
-  if (vm.count("help")) return 0;
+  if (!interpose::cli::parse_arguments(args, options)) return 0;
   const Vec3 target = parse_vec3(target_text, "target");
   check_rate(fps);
   if (iterations > actions::ReachMotionOptions::kMaxIterations)
@@ -208,8 +195,7 @@ int run_synth_helix(const std::vector<std::string>& args) {
       ("fps", po::value(&fps)->default_value(120.0), "output frame rate, Hz")
       ("bvh", po::value(&bvh_path)->required(), "output BVH file")
       ("csv", po::value(&csv_path), "optional CSV of world joint positions");
-  const po::variables_map vm = parse(args, options);
-  if (vm.count("help")) return 0;
+  if (!interpose::cli::parse_arguments(args, options)) return 0;
   helix.centre = parse_vec3(centre_text, "centre");
   helix.axis = parse_vec3(axis_text, "axis");
   if (const char* why = helix.validate()) throw std::invalid_argument(why);
@@ -256,8 +242,7 @@ int run_synth_write(const std::vector<std::string>& args) {
       ("fps", po::value(&fps)->default_value(120.0), "output frame rate, Hz")
       ("bvh", po::value(&bvh_path)->required(), "output BVH file")
       ("csv", po::value(&csv_path), "optional CSV of world joint positions");
-  const po::variables_map vm = parse(args, options);
-  if (vm.count("help")) return 0;
+  if (!interpose::cli::parse_arguments(args, options)) return 0;
   writing::Board board;
   board.origin = parse_vec3(origin_text, "board-origin");
   board.right = parse_vec3(right_text, "board-right");

@@ -52,20 +52,16 @@ int run_synth_walk(const std::vector<std::string>& args) {
   po::options_description options("interpose synth walk");
   double slope = 0.0, seconds = 4.0, fps = 60.0;
   std::string csv, bvh;
-  options.add_options()("help,h", "this help")
+  options.add_options()
       ("slope", po::value<double>(&slope)->required(), "slope in degrees (grid: -15 .. 15, clamped outside)")
       ("slope-end", po::value<double>(), "sweep the slope linearly from --slope to this value over the take")
       ("seconds", po::value<double>(&seconds)->default_value(4.0), "length of the output, seconds (> 0)")
       ("fps", po::value<double>(&fps)->default_value(60.0), "output frame rate, Hz (> 0)")
       ("csv", po::value<std::string>(&csv), "output CSV of world joint positions")
       ("bvh", po::value<std::string>(&bvh), "output BVH of the motion (metres)");
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).run(), vm);
-  if (vm.count("help")) {
-    std::cout << options << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  const auto parsed = interpose::cli::parse_arguments(args, options);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (csv.empty() && bvh.empty()) throw std::invalid_argument("give --csv FILE and/or --bvh FILE");
   const double slope_end = vm.count("slope-end") ? vm["slope-end"].as<double>() : slope;
   if (!std::isfinite(slope) || !std::isfinite(slope_end)) throw std::invalid_argument("--slope must be finite");
