@@ -1,12 +1,24 @@
 # tests/ mirrors the source tree; bench/ holds the Google Benchmarks, fuzz/ the
 # libFuzzer targets. support/ is the shared assertion helper header.
+
+# The small synthetic fixture database (support/demo_database.h) for tests,
+# fuzzers and benchmarks alike, hence outside the tests-only block.
+add_library(interpose_test_demo_database STATIC support/demo_database.cpp)
+add_library(interpose::test_demo_database ALIAS interpose_test_demo_database)
+target_include_directories(interpose_test_demo_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(interpose_test_demo_database PUBLIC interpose::motion)
+
 if(INTERPOSE_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   include(GoogleTest)
   add_library(interpose_test_support INTERFACE)
   add_library(interpose::test_support ALIAS interpose_test_support)
   target_include_directories(interpose_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(interpose_test_support INTERFACE interpose::motion GTest::gtest GTest::gtest_main)
+  # The fixture database comes with it: net_test_support.h (used by the
+  # server and client tests) serves it; a static library, so only tests that
+  # call it link its code.
+  target_link_libraries(interpose_test_support INTERFACE interpose::motion interpose::test_demo_database
+                        GTest::gtest GTest::gtest_main)
   # Tests that read ../shared find it relative to the project root.
   target_compile_definitions(interpose_test_support INTERFACE
     INTERPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -58,6 +58,7 @@ struct ThreadTotals {
   std::uint64_t deliveries = 0, anomalies = 0, synthesis_failures = 0, window_sent = 0;
   double frame_bytes = 0;
   std::vector<float> latencies_ms;
+  std::string kind_error;  // the first bot whose database cannot take --kind
 };
 
 double percentile(std::vector<float>& sorted, double p) {
@@ -67,6 +68,20 @@ double percentile(std::vector<float>& sorted, double p) {
 }
 
 std::int64_t ns(Clock::time_point t) { return t.time_since_epoch().count(); }
+
+constexpr const char* kReachKind = "reach";
+constexpr const char* kWalkKind = "walk";
+
+// Empty when `kind` can be generated for `db`, otherwise what is missing.
+std::string kind_error(const std::string& kind, const motion::Database& db) {
+  if (kind == kReachKind) return {};
+  if (kind == kWalkKind) {
+    const motion::MotionGrid* g = db.find_grid(kWalkKind);
+    if (g && g->grid.dimensions() == 1) return {};
+    return "--kind walk: the served database has no 1-D grid 'walk'";
+  }
+  return "unknown --kind '" + kind + "' (reach | walk)";
+}
 
 }  // namespace
 
@@ -108,19 +123,29 @@ LoadReport run_load(const LoadOptions& options) {
   std::atomic<std::int64_t> window_end{std::numeric_limits<std::int64_t>::max()};
   std::atomic<bool> sending{false};
 
+  // An update of options.kind for the bot's served database. A kind that
+  // database cannot take (the first-pose check counted it as an error) gives
+  // an update without a kind, which send_update refuses: nothing is sent.
   auto make_update = [&](Bot& bot) {
     pb::ParameterUpdate update;
     std::string error;
-    if (options.kind == "wave") {
-      const float a[1] = {std::uniform_real_distribution<float>(10.0f, 60.0f)(bot.rng)};
-      *update.mutable_generic() = *wire::make_generic(1, a, &error);
+    const motion::Database* db = bot.client ? bot.client->database() : nullptr;
+    if (!db || !kind_error(options.kind, *db).empty()) return update;
+    if (options.kind == kWalkKind) {
+      // A generic message over the walk grid's slope axis (a 1-D cycle grid).
+      const std::size_t grid = *db->find_grid_index(kWalkKind);
+      const motion::GridAxis axis = db->grids()[grid].grid.axis(0);
+      const float slope[1] = {std::uniform_real_distribution<float>(axis.origin, axis.last())(bot.rng)};
+      *update.mutable_generic() = *wire::make_generic(static_cast<std::uint32_t>(grid), slope, &error);
     } else {
-      // Targets inside the served database's reach grid (no clamping).
+      // Targets inside the served database's reach grid, 1 mm in from its
+      // bounds so that millimetre quantization never lands outside (which
+      // the server would clamp and answer with a warning).
       using Uniform = std::uniform_real_distribution<float>;
       std::array<Uniform, 3> axis{Uniform(-0.6f, 0.0f), Uniform(0.8f, 1.6f), Uniform(0.1f, 0.6f)};
-      const motion::Database* db = bot.client ? bot.client->database() : nullptr;
-      if (const motion::MotionGrid* g = db ? db->find_grid(wire::kReachGridName) : nullptr; g && g->grid.dimensions() == 3)
-        for (std::size_t d = 0; d < 3; ++d) axis[d] = Uniform(g->grid.axis(d).origin, g->grid.axis(d).last());
+      if (const motion::MotionGrid* g = db->find_grid(wire::kReachGridName); g && g->grid.dimensions() == 3)
+        for (std::size_t d = 0; d < 3; ++d)
+          axis[d] = Uniform(g->grid.axis(d).origin + 0.001f, g->grid.axis(d).last() - 0.001f);
       *update.mutable_reach_pose() =
           *wire::make_reach_pose({axis[0](bot.rng), axis[1](bot.rng), axis[2](bot.rng)}, &error);
     }
@@ -144,7 +169,10 @@ LoadReport run_load(const LoadOptions& options) {
         motion::Pose pose(db.skeleton().segment_count());
         pb::ParameterUpdate update = make_update(b);
         update.set_start_ms(1);
-        if (b.client->synthesizer()->synthesize(update, 1.0, pose.view())) {
+        if (std::string why = kind_error(options.kind, db); !why.empty()) {
+          ++totals[b.thread].synthesis_failures;
+          if (totals[b.thread].kind_error.empty()) totals[b.thread].kind_error = std::move(why);
+        } else if (b.client->synthesizer()->synthesize(update, 1.0, pose.view())) {
           b.first_pose_ms = ms_since(b.started, Clock::now());
         } else {
           ++totals[b.thread].synthesis_failures;
@@ -359,6 +387,11 @@ LoadReport run_load(const LoadOptions& options) {
     }
   }
   if (anomalies) detail << anomalies << " updates beyond what was sent or older than the send-time ring; ";
+  for (const ThreadTotals& t : totals)
+    if (!t.kind_error.empty()) {
+      detail << t.kind_error << "; ";
+      break;
+    }
   report.errors = errors;
   report.error_detail = detail.str();
   bots.clear();  // closes the sockets

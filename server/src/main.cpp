@@ -11,10 +11,7 @@
 #include <boost/program_options.hpp>
 #include <spdlog/spdlog.h>
 
-#include "interpose/server/demo_database.h"
-#if INTERPOSE_HAVE_CATALOG
 #include "interpose/catalog/default_database.h"
-#endif
 #include "interpose/server/server.h"
 
 namespace po = boost::program_options;
@@ -24,7 +21,8 @@ int main(int argc, char** argv) {
   server::ServerConfig config;
   std::string database_file, export_file, log_level = "info";
   long handshake_ms = config.handshake_timeout.count(), idle_ms = config.idle_timeout.count(),
-       heartbeat_ms = config.heartbeat_interval.count(), stats_ms = config.stats_interval.count();
+       heartbeat_ms = config.heartbeat_interval.count(), stats_ms = config.stats_interval.count(),
+       coalesce_us = config.write_coalesce.count();
   po::options_description options("interpose-server options");
   options.add_options()("help,h", "show this help")
       ("address", po::value(&config.address)->default_value(config.address), "listen address")
@@ -41,6 +39,8 @@ int main(int argc, char** argv) {
       ("rate-burst", po::value(&config.rate_burst)->default_value(config.rate_burst), "token bucket capacity")
       ("max-send-queue-bytes", po::value(&config.max_send_queue_bytes)->default_value(config.max_send_queue_bytes),
        "slow-consumer limit per client")
+      ("write-coalesce-us", po::value(&coalesce_us)->default_value(coalesce_us),
+       "a busy client's next write waits until this long after its last one (batches frames; 0: off)")
       ("chunk-bytes", po::value(&config.database_chunk_bytes)->default_value(config.database_chunk_bytes),
        "database download chunk size")
       ("auth-token", po::value(&config.auth_token), "require this token in Hello")
@@ -63,11 +63,11 @@ int main(int argc, char** argv) {
   config.idle_timeout = server::Milliseconds(idle_ms);
   config.heartbeat_interval = server::Milliseconds(heartbeat_ms);
   config.stats_interval = server::Milliseconds(stats_ms);
+  config.write_coalesce = std::chrono::microseconds(coalesce_us);
 
   std::string error;
   std::shared_ptr<const server::DistributedDatabase> database;
   if (database_file.empty()) {
-#if INTERPOSE_HAVE_CATALOG
     catalog::DefaultDatabaseReport built;
     auto embedded = catalog::build_default_database(&built, &error);
     if (embedded) {
@@ -76,11 +76,6 @@ int main(int argc, char** argv) {
                                                      {"default", "embedded default database (common/catalog)", "interpose-server"},
                                                      config.database_chunk_bytes, &error);
     }
-#else
-    database = server::DistributedDatabase::Create(server::make_demo_database(),
-                                                   {"demo", "built-in synthetic tracker-figure database", "interpose-server"},
-                                                   config.database_chunk_bytes, &error);
-#endif
   } else {
     std::ifstream in(database_file, std::ios::binary);
     if (!in) {

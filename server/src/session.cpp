@@ -16,9 +16,18 @@ namespace asio = boost::asio;
 using boost::system::error_code;
 
 namespace {
-// Queued frames are coalesced into one write of up to this many bytes: small
-// parameter frames cost one syscall per batch instead of one per frame.
+// Queued frames leave in one gathering write of up to this many frames and
+// bytes: a batch of parameter frames costs one syscall instead of one per
+// frame, and the receiver reads it at once.
+constexpr std::size_t kMaxWriteFrames = 4096;
 constexpr std::size_t kMaxWriteBytes = 64 * 1024;
+// Frames up to this size are copied into one contiguous buffer rather than
+// each given its own iovec: Asio hands the kernel at most 64 buffers per
+// sendmsg, so ~20-byte updates as separate buffers would cost a syscall (and
+// a receiver wake-up) per 64 frames: measured several times slower at 1000
+// members than the copy. Larger frames are gathered without a copy.
+constexpr std::size_t kCopyFrameBytes = 1024;
+constexpr std::size_t kReservedWriteFrames = 64;  // grows on demand, kept
 
 const char* body_name(const pb::Envelope& envelope) {
   const auto* field = pb::Envelope::GetDescriptor()->FindFieldByNumber(envelope.body_case());
@@ -34,6 +43,7 @@ Session::Session(asio::ip::tcp::socket socket, std::shared_ptr<SharedState> stat
       handshake_timer_(socket_.get_executor()),
       tick_timer_(socket_.get_executor()),
       linger_timer_(socket_.get_executor()),
+      coalesce_timer_(socket_.get_executor()),
       last_receive_(Clock::now()),
       last_send_(Clock::now()),
       tokens_(config_.rate_burst),
@@ -41,6 +51,8 @@ Session::Session(asio::ip::tcp::socket socket, std::shared_ptr<SharedState> stat
   error_code ec;
   const auto endpoint = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
+  in_flight_.reserve(kReservedWriteFrames);
+  in_flight_buffers_.reserve(kReservedWriteFrames);
 }
 
 Session::~Session() = default;
@@ -298,7 +310,33 @@ void Session::enqueue(std::shared_ptr<const std::string> frame, bool force) {
 
 void Session::do_write() {
   if (closed_) return;
-  write_buffer_.clear();
+  in_flight_.clear();
+  in_flight_buffers_.clear();
+  small_frames_.clear();
+  // Busy session (and no download in progress, which paces itself): wait
+  // out the coalescing interval. writing_ stays set, so deliveries just queue
+  // up; the frames held count against the slow-consumer limit as before.
+  const auto due = last_write_start_ + config_.write_coalesce;
+  if (config_.write_coalesce.count() > 0 && !streaming_ && Clock::now() < due) {
+    {
+      std::lock_guard lock(queue_mutex_);
+      if (queue_.empty()) {  // nothing to hold: the next delivery starts a write
+        writing_ = false;
+        if (closing_) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->close_now(self->close_reason_); });
+        return;
+      }
+    }
+    coalesce_timer_.expires_at(due);
+    coalesce_timer_.async_wait([self = shared_from_this()](error_code ec) {
+      if (!ec) self->start_write();
+    });
+    return;
+  }
+  start_write();
+}
+
+void Session::start_write() {
+  if (closed_) return;
   {
     std::lock_guard lock(queue_mutex_);
     if (queue_.empty() && streaming_ && !closing_) {
@@ -317,12 +355,40 @@ void Session::do_write() {
       if (closing_) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->close_now(self->close_reason_); });
       return;
     }
-    while (!queue_.empty() && (write_buffer_.empty() || write_buffer_.size() + queue_.front()->size() <= kMaxWriteBytes)) {
-      write_buffer_ += *queue_.front();
+    std::size_t bytes = 0;
+    while (!queue_.empty() && in_flight_.size() < kMaxWriteFrames &&
+           (in_flight_.empty() || bytes + queue_.front()->size() <= kMaxWriteBytes)) {
+      bytes += queue_.front()->size();
+      in_flight_.push_back(std::move(queue_.front()));
       queue_.pop_front();
     }
   }
-  asio::async_write(socket_, asio::buffer(write_buffer_),
+  // In order: runs of small frames as one copied buffer each, large frames
+  // as they are. small_frames_ is reserved first, so appending never moves it
+  // and the buffers into it stay valid.
+  std::size_t small_bytes = 0;
+  for (const auto& frame : in_flight_)
+    if (frame->size() <= kCopyFrameBytes) small_bytes += frame->size();
+  small_frames_.reserve(small_bytes);
+  bool in_run = false;
+  for (const auto& frame : in_flight_) {
+    if (frame->size() > kCopyFrameBytes) {
+      in_flight_buffers_.emplace_back(frame->data(), frame->size());
+      in_run = false;
+      continue;
+    }
+    const std::size_t offset = small_frames_.size();
+    small_frames_ += *frame;
+    if (in_run) {
+      const asio::const_buffer run = in_flight_buffers_.back();
+      in_flight_buffers_.back() = asio::const_buffer(run.data(), run.size() + frame->size());
+    } else {
+      in_flight_buffers_.emplace_back(small_frames_.data() + offset, frame->size());
+      in_run = true;
+    }
+  }
+  last_write_start_ = Clock::now();
+  asio::async_write(socket_, in_flight_buffers_,
                     [self = shared_from_this()](error_code ec, std::size_t n) { self->on_write(ec, n); });
 }
 
@@ -382,6 +448,7 @@ void Session::close_now(const std::string& reason) {
   handshake_timer_.cancel();
   tick_timer_.cancel();
   linger_timer_.cancel();
+  coalesce_timer_.cancel();
   error_code ec;
   socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -59,6 +59,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void fatal(pb::ErrorCode code, const std::string& reason);
   void enqueue(std::shared_ptr<const std::string> frame, bool force);
   void do_write();
+  void start_write();
   void on_write(boost::system::error_code ec, std::size_t bytes);
   void close_now(const std::string& reason);
   void arm_tick();
@@ -76,6 +77,8 @@ class Session : public std::enable_shared_from_this<Session> {
   boost::asio::steady_timer handshake_timer_;
   boost::asio::steady_timer tick_timer_;
   boost::asio::steady_timer linger_timer_;
+  boost::asio::steady_timer coalesce_timer_;  // holds a write (config_.write_coalesce)
+  Clock::time_point last_write_start_{};
   Clock::time_point last_receive_;
   Clock::time_point last_send_;
   double tokens_;
@@ -86,13 +89,20 @@ class Session : public std::enable_shared_from_this<Session> {
   std::size_t next_chunk_ = 0;
 
   // Write queue (guarded by queue_mutex_; the batch in flight is strand-only).
+  // queued_bytes_ counts the frames in flight too, until their write completes.
   std::mutex queue_mutex_;
   std::deque<std::shared_ptr<const std::string>> queue_;
   std::size_t queued_bytes_ = 0;
   bool writing_ = false;
   std::atomic<bool> closing_{false};  // no more deliveries; close once flushed
   bool closed_ = false;               // strand only
-  std::string write_buffer_;  // frames of the write in flight, coalesced
+  // The write in flight: every queued frame at the time (up to a cap), sent
+  // by one gathering write. Small frames are copied into small_frames_ (one
+  // contiguous buffer per run of them); large ones (database chunks, room
+  // snapshots) are referenced where they are, kept alive by in_flight_.
+  std::vector<std::shared_ptr<const std::string>> in_flight_;
+  std::vector<boost::asio::const_buffer> in_flight_buffers_;
+  std::string small_frames_;
   std::string close_reason_;
 };
 

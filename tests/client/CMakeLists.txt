@@ -1,4 +1,4 @@
-interpose_add_test(interpose_client_synthesis_test SOURCES synthesis_test.cpp LIBS interpose::client interpose::server)
+interpose_add_test(interpose_client_synthesis_test SOURCES synthesis_test.cpp LIBS interpose::client interpose::test_demo_database)
 interpose_add_test(interpose_client_test SOURCES client_test.cpp LIBS interpose::client interpose::server interpose::catalog
   LABEL integration)
 interpose_add_test(interpose_client_load_test SOURCES load_generator_test.cpp LIBS interpose::client interpose::server LABEL integration)

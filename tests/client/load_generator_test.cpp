@@ -38,5 +38,55 @@ TEST_P(LoadGenerator, AccountsForEveryDelivery) {
 
 INSTANTIATE_TEST_SUITE_P(Threads, LoadGenerator, ::testing::Values(std::size_t{1}, std::size_t{2}));
 
+client::LoadOptions small_load(std::uint16_t port, const char* kind) {
+  client::LoadOptions options;
+  options.port = port;
+  options.kind = kind;
+  options.bots = 3;
+  options.rate_hz = 20;
+  options.warmup = std::chrono::milliseconds(100);
+  options.duration = std::chrono::milliseconds(300);
+  options.drain = std::chrono::milliseconds(300);
+  return options;
+}
+
+// --kind walk addresses the served database's "walk" grid by name: here the
+// fixture's 1-D cycle grid under that name, appended as grid 2.
+TEST(LoadGeneratorKinds, WalkSendsGenericUpdatesOverTheWalkGrid) {
+  const motion::Database demo = test::make_demo_database(2, 8);
+  std::vector<motion::MotionGrid> grids(demo.grids().begin(), demo.grids().end());
+  grids.push_back(grids[1]);
+  grids.back().name = "walk";
+  std::string error;
+  auto db = motion::Database::Create(demo.skeleton(), std::move(grids), &error);
+  ASSERT_TRUE(db) << error;
+  auto distributed = server::DistributedDatabase::Create(std::move(*db), {"walk", "fixture + walk", "tests"}, 4096, &error);
+  ASSERT_TRUE(distributed) << error;
+  TestServer server(test_config(), distributed);
+  const client::LoadReport report = client::run_load(small_load(server.port(), "walk"));
+  EXPECT_EQ(report.joined, 3u) << report.error_detail;
+  EXPECT_EQ(report.errors, 0u) << report.error_detail;
+  EXPECT_GT(report.updates_sent, 0u);
+  EXPECT_EQ(report.deliveries, report.expected);
+  EXPECT_EQ(report.lost, 0u);
+  EXPECT_LE(report.update_frame_bytes, 24.0);
+}
+
+TEST(LoadGeneratorKinds, WalkWithoutAWalkGridIsAnErrorAndSendsNothing) {
+  TestServer server;  // the fixture database: reach and wave only
+  const client::LoadReport report = client::run_load(small_load(server.port(), "walk"));
+  EXPECT_EQ(report.updates_sent, 0u);
+  EXPECT_GE(report.errors, 3u);
+  EXPECT_NE(report.error_detail.find("no 1-D grid 'walk'"), std::string::npos) << report.error_detail;
+}
+
+TEST(LoadGeneratorKinds, UnknownKindIsAnError) {
+  TestServer server;
+  const client::LoadReport report = client::run_load(small_load(server.port(), "wave"));
+  EXPECT_EQ(report.updates_sent, 0u);
+  EXPECT_GT(report.errors, 0u);
+  EXPECT_NE(report.error_detail.find("unknown --kind 'wave'"), std::string::npos) << report.error_detail;
+}
+
 }  // namespace
 }  // namespace interpose::testing

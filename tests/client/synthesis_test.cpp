@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "interpose/client/synthesis.h"
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 #include "interpose/wire/quantize.h"
 #include "interpose_test_helpers.h"
 
@@ -12,7 +12,7 @@ namespace interpose::testing {
 namespace {
 
 const motion::Database& db() {
-  static const motion::Database database = server::make_demo_database(3, 8);
+  static const motion::Database database = test::make_demo_database(3, 8);
   return database;
 }
 

@@ -11,13 +11,13 @@
 #include <string_view>
 
 #include "interpose/client/synthesis.h"
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 #include "interpose/server/validation.h"
 #include "interpose/wire/framing.h"
 
 namespace {
 const interpose::motion::Database& database() {
-  static const interpose::motion::Database db = interpose::server::make_demo_database(2, 4);
+  static const interpose::motion::Database db = interpose::test::make_demo_database(2, 4);
   return db;
 }
 }  // namespace

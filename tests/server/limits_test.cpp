@@ -175,8 +175,13 @@ TEST_F(Limits, FloodBeyondTheRateLimitCloses) {
   expect_others_unaffected();
 }
 
-TEST_F(Limits, ClientThatStopsReadingIsClosedAndOthersGetEverything) {
+// Parameter: ServerConfig::write_coalesce in ms (held writes count against
+// the same limit).
+class SlowConsumer : public Limits, public ::testing::WithParamInterface<int> {};
+
+TEST_P(SlowConsumer, ClientThatStopsReadingIsClosedAndOthersGetEverything) {
   auto config = test_config();
+  config.write_coalesce = std::chrono::milliseconds(GetParam());
   config.rate_limit_per_s = 1e6;
   config.rate_burst = 1e6;
   config.max_send_queue_bytes = 64 * 1024;  // above one read (16 KiB) of relayed bursts
@@ -219,6 +224,8 @@ TEST_F(Limits, ClientThatStopsReadingIsClosedAndOthersGetEverything) {
   EXPECT_EQ(server_->server().stats().slow_consumers, 1u);
   EXPECT_TRUE(staller.wait_closed());
 }
+
+INSTANTIATE_TEST_SUITE_P(WriteCoalesceMs, SlowConsumer, ::testing::Values(0, 5));
 
 TEST(LimitsStandalone, HandshakeTimeoutCloses) {
   auto config = test_config();

@@ -19,7 +19,7 @@
 #include <boost/asio/write.hpp>
 #include <spdlog/spdlog.h>
 
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 #include "interpose/server/server.h"
 #include "interpose/wire/framing.h"
 #include "interpose/wire/quantize.h"
@@ -36,7 +36,7 @@ inline server::ServerConfig test_config() {
 }
 
 inline std::shared_ptr<const server::DistributedDatabase> test_database(std::size_t chunk_bytes = 4096) {
-  static const motion::Database db = server::make_demo_database(2, 8);
+  static const motion::Database db = test::make_demo_database(2, 8);
   std::string error;
   auto out = server::DistributedDatabase::Create(db, {"test", "2x2x2 reach + wave", "tests"}, chunk_bytes, &error);
   if (!out) ADD_FAILURE() << error;

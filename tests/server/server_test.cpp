@@ -205,6 +205,71 @@ TEST(Server, GracefulStopTellsEveryClient) {
   }
 }
 
+// Write coalescing (ServerConfig::write_coalesce): writes held for a busy
+// session lose nothing and keep every member's order.
+server::ServerConfig coalescing_config() {
+  auto config = test_config();
+  config.write_coalesce = std::chrono::milliseconds(20);
+  config.rate_limit_per_s = 1e6;  // bursts beyond the default bucket
+  config.rate_burst = 1e6;
+  return config;
+}
+
+TEST(WriteCoalescing, BurstsReachEveryMemberCompletelyAndInOrder) {
+  TestServer server(coalescing_config());
+  RawClient a(server.port()), b(server.port()), c(server.port());
+  a.enter(server.database().id());
+  b.enter(server.database().id());
+  c.enter(server.database().id());
+  constexpr int kUpdates = 500;
+  std::string burst;  // sent in a few writes: many frames per held write
+  for (int i = 0; i < kUpdates; ++i) {
+    burst += wire::encode_frame(reach_update(-0.3f, 0.9f + 0.001f * static_cast<float>(i), 0.3f));
+    if (i % 100 == 99) {
+      a.send_raw(burst);
+      burst.clear();
+    }
+  }
+  for (RawClient* receiver : {&b, &c})
+    for (int i = 0; i < kUpdates; ++i) {
+      auto e = receiver->receive_body(pb::Envelope::kUpdate);
+      ASSERT_TRUE(e) << "update " << i << " of " << kUpdates << " not received";
+      EXPECT_EQ(e->update().avatar(), a.avatar());
+      ASSERT_EQ(e->update().reach_pose().y_mm(), 900 + i) << "update " << i << " out of order";
+    }
+}
+
+// Large frames (database chunks, gathered without a copy) and small ones
+// (updates, copied into one buffer) leave in queue order.
+TEST(WriteCoalescing, DownloadAndUpdatesInterleaveInOrder) {
+  TestServer server(coalescing_config(), test_database(1024));
+  ASSERT_GE(server.database().chunk_count(), 3u);
+  RawClient sender(server.port());
+  sender.enter(server.database().id());
+  RawClient downloader(server.port());
+  const pb::Welcome welcome = downloader.handshake(server.database().id());
+  downloader.join();
+  pb::Envelope request;
+  request.mutable_database_request()->set_id(server.database().id());
+  downloader.send(request);
+  constexpr int kUpdates = 50;
+  for (int i = 0; i < kUpdates; ++i) sender.send(reach_update(-0.3f, 1.0f + 0.01f * static_cast<float>(i), 0.3f));
+  std::string bytes;
+  std::uint32_t chunks = 0;
+  int updates = 0;
+  while (chunks < welcome.manifest().chunk_count() || updates < kUpdates) {
+    auto e = downloader.receive();
+    ASSERT_TRUE(e) << chunks << " chunks and " << updates << " updates received";
+    if (e->has_database_chunk()) {
+      ASSERT_EQ(e->database_chunk().index(), chunks++);
+      bytes += e->database_chunk().data();
+    } else if (e->has_update()) {
+      EXPECT_EQ(e->update().reach_pose().y_mm(), 1000 + 10 * updates++);
+    }
+  }
+  EXPECT_EQ(wire::sha256_bytes(bytes), welcome.manifest().id());
+}
+
 }  // namespace
 }  // namespace interpose::testing
 
@@ -218,7 +283,7 @@ TEST(Server, DownloadDoesNotDelayParameterTraffic) {
   auto config = test_config();
   config.socket_send_buffer = 4096;
   std::string error;
-  auto big = server::DistributedDatabase::Create(server::make_demo_database(12, 8), {}, 1024, &error);
+  auto big = server::DistributedDatabase::Create(test::make_demo_database(12, 8), {}, 1024, &error);
   ASSERT_TRUE(big) << error;
   ASSERT_GT(big->chunk_count(), 200u);
   TestServer server(config, big);

@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 #include "interpose/wire/database_codec.h"
 #include "interpose/wire/digest.h"
 #include "interpose/wire/framing.h"
@@ -107,7 +107,7 @@ TEST(Digest, PoseDigestSeesOneUlp) {
 }
 
 TEST(DatabaseCodec, RoundTripIsBitExact) {
-  const motion::Database db = server::make_demo_database(3, 8);
+  const motion::Database db = test::make_demo_database(3, 8);
   const std::string bytes = wire::serialize_database(db, {"n", "d", "s"});
   EXPECT_EQ(bytes, wire::serialize_database(db, {"n", "d", "s"}));  // deterministic
   std::string error;
@@ -135,7 +135,7 @@ TEST(DatabaseCodec, RoundTripIsBitExact) {
 }
 
 TEST(DatabaseCodec, CycleRotationsSurviveTheRoundTrip) {
-  const motion::Database demo = server::make_demo_database(2, 4);
+  const motion::Database demo = test::make_demo_database(2, 4);
   std::vector<motion::MotionGrid> grids(demo.grids().begin(), demo.grids().end());
   motion::MotionGrid& wave = grids[1];
   for (std::uint32_t n = 0; n < wave.grid.node_count(); ++n)
@@ -154,7 +154,7 @@ TEST(DatabaseCodec, CycleRotationsSurviveTheRoundTrip) {
 }
 
 TEST(DatabaseCodec, InvalidDatabaseIsRejectedNamingTheProblem) {
-  const motion::Database db = server::make_demo_database(2, 4);
+  const motion::Database db = test::make_demo_database(2, 4);
   pb::Database message = wire::to_proto(db);
   std::string error;
   // A non-unit orientation in node 1 of grid 0.

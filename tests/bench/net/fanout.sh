@@ -2,13 +2,14 @@
 # Fan-out benchmark on loopback: starts interpose-server on a free port, runs
 # interpose-bots against it with the given arguments, prints the bots' report
 # and the CPU seconds the server used during the run. Bounded by `timeout`.
-#   tests/bench/net/fanout.sh <build-dir> [interpose-bots args...]
+#   [SERVER_ARGS="interpose-server args"] tests/bench/net/fanout.sh <build-dir> [interpose-bots args...]
 # e.g. tests/bench/net/fanout.sh build/release --bots 1000 --rate 1 --duration-ms 10000
+#      SERVER_ARGS="--write-coalesce-us 0" tests/bench/net/fanout.sh build/release --bots 100 --rate 20
 set -euo pipefail
 build="${1:?build dir}"
 shift
 port=$(( 20000 + RANDOM % 20000 ))
-"$build/server/interpose-server" --port "$port" --log-level warn --stats-ms 0 --max-clients 5000 &
+"$build/server/interpose-server" --port "$port" --log-level warn --stats-ms 0 --max-clients 5000 ${SERVER_ARGS:-} &
 server=$!
 trap 'kill $server 2>/dev/null || true' EXIT
 sleep 0.5

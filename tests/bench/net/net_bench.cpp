@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "interpose/client/synthesis.h"
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 #include "interpose/server/validation.h"
 #include "interpose/wire/framing.h"
 #include "interpose/wire/quantize.h"
@@ -14,7 +14,7 @@ namespace {
 using namespace interpose;
 
 const motion::Database& db() {
-  static const motion::Database database = server::make_demo_database(5, 32);
+  static const motion::Database database = test::make_demo_database(5, 32);
   return database;
 }
 

@@ -31,7 +31,10 @@ struct LoadOptions {
   std::chrono::milliseconds duration{5000};  // measurement window
   std::chrono::milliseconds drain{1000};     // after the window, for in-flight updates
   std::filesystem::path cache_dir;  // empty: a fresh temp dir (cold start), removed afterwards
-  std::string kind = "reach";       // reach (targets inside the database's reach grid) | wave (demo database's grid 1)
+  // reach: ReachPose targets inside the served database's "reach" grid;
+  // walk: Generic messages over its 1-D "walk" grid (slope). A database
+  // without the grid counts as an error for every bot (nothing is sent).
+  std::string kind = "reach";
   double pose_stream_hz = 20.0;
   std::chrono::milliseconds connect_timeout{30000};
   // 0: react to every socket event at once. > 0: poll the sockets every this

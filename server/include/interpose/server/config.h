@@ -26,6 +26,12 @@ struct ServerConfig {
   double rate_burst = 200.0;               // bucket capacity, messages
   std::size_t max_send_queue_bytes = 4 * 1024 * 1024;  // slow-consumer limit: queued bytes beyond this close the session
   int socket_send_buffer = 0;              // SO_SNDBUF in bytes, 0 = kernel default
+  // Write coalescing: a session whose last write started less than this long
+  // ago holds its next one until then, so the frames queued meanwhile leave
+  // in one write (one syscall here, one read at the receiver). A session that
+  // has been quiet that long writes at once: this adds latency (at most this
+  // much) only to a busy session. 0: write whenever the previous one is done.
+  std::chrono::microseconds write_coalesce{0};
   std::size_t database_chunk_bytes = 32 * 1024;  // chunk size of the database download
   std::string auth_token;                  // empty: no authentication
   Milliseconds stats_interval{10000};      // periodic stats log; 0 disables

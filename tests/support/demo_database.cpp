@@ -1,4 +1,4 @@
-#include "interpose/server/demo_database.h"
+#include "demo_database.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -13,7 +13,7 @@
 #include "interpose/motion/kinematics.h"
 #include "interpose/motion/tracker_figure.h"
 
-namespace interpose::server {
+namespace interpose::test {
 namespace {
 
 using motion::Quat;
@@ -133,4 +133,4 @@ motion::Database make_demo_database(std::uint32_t reach_nodes_per_axis, std::uin
   return std::move(*database);
 }
 
-}  // namespace interpose::server
+}  // namespace interpose::test
