@@ -41,10 +41,33 @@ struct PathTarget {
   bool pen_down = false;
 };
 
-// A path as the frame code sees it: helix or hand path, at tau seconds into the path.
+JobStatus validate_hand_path(const writing::HandPath* path) {
+  if (path == nullptr || path->points.size() < 2) return JobStatus::Fail("writing: hand path is null or has < 2 points");
+  if (!(path->duration > 0.0) || !std::isfinite(path->duration))
+    return JobStatus::Fail("writing: hand path duration must be finite and > 0");
+  return JobStatus::Ok();
+}
+
+// All that distinguishes the helix jobs from the writing jobs: the path, a
+// helix or a laid-out hand path. Every job below is one piece of code over it.
 struct PathSource {
   const Helix* helix = nullptr;
   const writing::HandPath* hand = nullptr;
+
+  JobStatus validate() const {
+    if (helix != nullptr) {
+      if (const char* why = helix->validate()) return JobStatus::Fail(why);
+      return JobStatus::Ok();
+    }
+    return validate_hand_path(hand);
+  }
+  Vec3 start() const { return helix != nullptr ? helix->point(0.0) : hand->points.front().position; }
+  Vec3 end() const { return helix != nullptr ? helix->point(1.0) : hand->points.back().position; }
+  // Path time: helix arc length at the helix speed; the hand path's own duration.
+  double seconds(const PathMotionOptions& options) const {
+    return helix != nullptr ? helix->length() / options.helix_speed_m_s : hand->duration;
+  }
+  // The target tau seconds into the path.
   PathTarget at(double tau, double path_seconds) const {
     if (helix != nullptr) return {helix->point(path_seconds > 0.0 ? tau / path_seconds : 0.0), false};
     const writing::HandSample s = writing::sample_path(*hand, tau);
@@ -177,11 +200,70 @@ JobStatus path_frame(const PathMotionPlan& plan, const reach::ReachSpace& space,
   return JobStatus::Ok();
 }
 
-JobStatus validate_hand_path(const writing::HandPath* path) {
-  if (path == nullptr || path->points.size() < 2) return JobStatus::Fail("writing: hand path is null or has < 2 points");
-  if (!(path->duration > 0.0) || !std::isfinite(path->duration))
-    return JobStatus::Fail("writing: hand path duration must be finite and > 0");
+// Plan jobs (HelixPlanJob, WritingPlanJob).
+JobStatus validate_plan_job(const ReachMotionSpace* space, const PathSource& source, const PathMotionOptions& options,
+                            motion::PoseView scratch, const PathMotionPlan* plan) {
+  if (JobStatus s = validate_plan_inputs(space, scratch, plan, options); !s) return s;
+  return source.validate();
+}
+
+JobStatus run_plan_job(const ReachMotionSpace* space, const PathSource& source, const PathMotionOptions& options,
+                       motion::PoseView scratch, PathMotionPlan* plan) {
+  if (plan != nullptr) *plan = {};
+  if (JobStatus s = validate_plan_job(space, source, options, scratch, plan); !s) return s;
+  return plan_path(*space, source.start(), source.end(), source.seconds(options), options, scratch, plan);
+}
+
+// Frame jobs (HelixFrameJob, WritingFrameJob).
+JobStatus validate_frame_job(const PathMotionPlan* plan, const reach::ReachSpace* reach, const PathSource& source,
+                             double t, motion::PoseView output, motion::PoseView scratch) {
+  if (JobStatus s = validate_frame_inputs(plan, reach, t, output, scratch); !s) return s;
+  return source.validate();
+}
+
+JobStatus run_frame_job(const PathMotionPlan* plan, const reach::ReachSpace* reach, const PathSource& source,
+                        double t, motion::PoseView output, motion::PoseView scratch, PathFrameInfo* info) {
+  if (JobStatus s = validate_frame_job(plan, reach, source, t, output, scratch); !s) return s;
+  return path_frame(*plan, *reach, source, t, output, scratch, info);
+}
+
+// Stateless jobs (HelixJob, WritingJob): plan + frame in one call. Their
+// messages name the job (static strings).
+struct StatelessMessages {
+  const char* reach_unbound;
+  const char* time_not_finite;
+  const char* output_null;
+  const char* output_size;
+  const char* aliased;
+};
+constexpr StatelessMessages kHelixJobMessages{
+    "HelixJob: static reach space is not bound", "HelixJob: t_seconds is not finite", "HelixJob: output data is null",
+    "HelixJob: output segment count differs from the skeleton's", "HelixJob: output and scratch are the same buffer"};
+constexpr StatelessMessages kWritingJobMessages{
+    "WritingJob: static reach space is not bound", "WritingJob: t_seconds is not finite",
+    "WritingJob: output data is null", "WritingJob: output segment count differs from the skeleton's",
+    "WritingJob: output and scratch are the same buffer"};
+
+JobStatus validate_stateless(const ReachMotionSpace* space, const reach::ReachSpace* reach, const PathSource& source,
+                             const PathMotionOptions& options, double t, motion::PoseView output,
+                             motion::PoseView scratch, const StatelessMessages& m) {
+  PathMotionPlan probe;
+  if (JobStatus s = validate_plan_job(space, source, options, scratch, &probe); !s) return s;
+  if (reach == nullptr || reach->skeleton == nullptr) return JobStatus::Fail(m.reach_unbound);
+  if (!std::isfinite(t)) return JobStatus::Fail(m.time_not_finite);
+  if (JobStatus s = check_pose(output, space->segment_count(), m.output_null, m.output_size); !s) return s;
+  if (output.data == scratch.data) return JobStatus::Fail(m.aliased);
   return JobStatus::Ok();
+}
+
+JobStatus run_stateless(const ReachMotionSpace* space, const reach::ReachSpace* reach, const PathSource& source,
+                        const PathMotionOptions& options, double t, motion::PoseView output, motion::PoseView scratch,
+                        PathFrameInfo* info, PathMotionPlan* plan, const StatelessMessages& m) {
+  if (JobStatus s = validate_stateless(space, reach, source, options, t, output, scratch, m); !s) return s;
+  PathMotionPlan local;
+  if (JobStatus s = run_plan_job(space, source, options, scratch, &local); !s) return s;
+  if (plan != nullptr) *plan = local;
+  return run_frame_job(&local, reach, source, t, output, scratch, info);
 }
 
 }  // namespace
@@ -236,98 +318,52 @@ double Helix::length() const {
   return turns * std::sqrt(circumference * circumference + static_cast<double>(pitch) * pitch);
 }
 
-// --- helix ------------------------------------------------------------------
+// --- helix and writing: the shared code above, over their path source -------
 
 JobStatus HelixPlanJob::Validate() const {
-  if (JobStatus s = validate_plan_inputs(motion_space, scratch, plan, options); !s) return s;
-  if (const char* why = helix.validate()) return JobStatus::Fail(why);
-  return JobStatus::Ok();
+  return validate_plan_job(motion_space, PathSource{&helix, nullptr}, options, scratch, plan);
 }
-
 JobStatus HelixPlanJob::Run() const {
-  if (plan != nullptr) *plan = {};
-  if (JobStatus s = Validate(); !s) return s;
-  return plan_path(*motion_space, helix.point(0.0), helix.point(1.0), helix.length() / options.helix_speed_m_s, options,
-                   scratch, plan);
+  return run_plan_job(motion_space, PathSource{&helix, nullptr}, options, scratch, plan);
 }
 
 JobStatus HelixFrameJob::Validate() const {
-  if (JobStatus s = validate_frame_inputs(plan, reach_space, t_seconds, output, scratch); !s) return s;
-  if (const char* why = helix.validate()) return JobStatus::Fail(why);
-  return JobStatus::Ok();
+  return validate_frame_job(plan, reach_space, PathSource{&helix, nullptr}, t_seconds, output, scratch);
 }
-
 JobStatus HelixFrameJob::Run() const {
-  if (JobStatus s = Validate(); !s) return s;
-  return path_frame(*plan, *reach_space, PathSource{&helix, nullptr}, t_seconds, output, scratch, info);
+  return run_frame_job(plan, reach_space, PathSource{&helix, nullptr}, t_seconds, output, scratch, info);
 }
 
 JobStatus HelixJob::Validate() const {
-  PathMotionPlan probe;
-  if (JobStatus s = HelixPlanJob{motion_space, helix, options, scratch, &probe}.Validate(); !s) return s;
-  if (reach_space == nullptr || reach_space->skeleton == nullptr)
-    return JobStatus::Fail("HelixJob: static reach space is not bound");
-  if (!std::isfinite(t_seconds)) return JobStatus::Fail("HelixJob: t_seconds is not finite");
-  if (JobStatus s = check_pose(output, motion_space->segment_count(), "HelixJob: output data is null",
-                               "HelixJob: output segment count differs from the skeleton's");
-      !s)
-    return s;
-  if (output.data == scratch.data) return JobStatus::Fail("HelixJob: output and scratch are the same buffer");
-  return JobStatus::Ok();
+  return validate_stateless(motion_space, reach_space, PathSource{&helix, nullptr}, options, t_seconds, output, scratch,
+                            kHelixJobMessages);
 }
-
 JobStatus HelixJob::Run() const {
-  if (JobStatus s = Validate(); !s) return s;
-  PathMotionPlan local;
-  if (JobStatus s = HelixPlanJob{motion_space, helix, options, scratch, &local}.Run(); !s) return s;
-  if (plan != nullptr) *plan = local;
-  return HelixFrameJob{&local, reach_space, helix, t_seconds, output, scratch, info}.Run();
+  return run_stateless(motion_space, reach_space, PathSource{&helix, nullptr}, options, t_seconds, output, scratch,
+                       info, plan, kHelixJobMessages);
 }
-
-// --- writing ----------------------------------------------------------------
 
 JobStatus WritingPlanJob::Validate() const {
-  if (JobStatus s = validate_plan_inputs(motion_space, scratch, plan, options); !s) return s;
-  return validate_hand_path(path);
+  return validate_plan_job(motion_space, PathSource{nullptr, path}, options, scratch, plan);
 }
-
 JobStatus WritingPlanJob::Run() const {
-  if (plan != nullptr) *plan = {};
-  if (JobStatus s = Validate(); !s) return s;
-  return plan_path(*motion_space, path->points.front().position, path->points.back().position, path->duration, options,
-                   scratch, plan);
+  return run_plan_job(motion_space, PathSource{nullptr, path}, options, scratch, plan);
 }
 
 JobStatus WritingFrameJob::Validate() const {
-  if (JobStatus s = validate_frame_inputs(plan, reach_space, t_seconds, output, scratch); !s) return s;
-  return validate_hand_path(path);
+  return validate_frame_job(plan, reach_space, PathSource{nullptr, path}, t_seconds, output, scratch);
 }
-
 JobStatus WritingFrameJob::Run() const {
-  if (JobStatus s = Validate(); !s) return s;
-  return path_frame(*plan, *reach_space, PathSource{nullptr, path}, t_seconds, output, scratch, info);
+  return run_frame_job(plan, reach_space, PathSource{nullptr, path}, t_seconds, output, scratch, info);
 }
 
 JobStatus WritingJob::Validate() const {
-  PathMotionPlan probe;
-  if (JobStatus s = WritingPlanJob{motion_space, path, options, scratch, &probe}.Validate(); !s) return s;
-  if (reach_space == nullptr || reach_space->skeleton == nullptr)
-    return JobStatus::Fail("WritingJob: static reach space is not bound");
-  if (!std::isfinite(t_seconds)) return JobStatus::Fail("WritingJob: t_seconds is not finite");
-  if (JobStatus s = check_pose(output, motion_space->segment_count(), "WritingJob: output data is null",
-                               "WritingJob: output segment count differs from the skeleton's");
-      !s)
-    return s;
-  if (output.data == scratch.data) return JobStatus::Fail("WritingJob: output and scratch are the same buffer");
-  return JobStatus::Ok();
+  return validate_stateless(motion_space, reach_space, PathSource{nullptr, path}, options, t_seconds, output, scratch,
+                            kWritingJobMessages);
 }
-
 JobStatus WritingJob::Run() const {
-  if (JobStatus s = Validate(); !s) return s;
-  PathMotionPlan local;
-  if (JobStatus s = WritingPlanJob{motion_space, path, options, scratch, &local}.Run(); !s) return s;
-  if (plan != nullptr) *plan = local;
-  return WritingFrameJob{&local, reach_space, path, t_seconds, output, scratch, info}.Run();
+  return run_stateless(motion_space, reach_space, PathSource{nullptr, path}, options, t_seconds, output, scratch, info,
+                       plan, kWritingJobMessages);
 }
 
 }  // namespace interpose::actions

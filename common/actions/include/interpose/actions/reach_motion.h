@@ -89,7 +89,7 @@ struct ReachMotionOptions {
   bool enforce_limb_lengths = true;
   std::uint32_t max_iterations = 8;  // 0 = direct (eq. 3 coefficients at the target); <= kMaxIterations
   float tolerance_m = 1e-5f;         // > 0
-  bool correct_key_residual = true;  // two-link arm correction of the remaining residual (see above)
+  bool correct_key_residual = true;  // two-link arm correction of what the refinement leaves (see above)
   static constexpr std::uint32_t kMaxIterations = 64;
 };
 
