@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <memory>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "interpose/client/scenario.h"
 #include "interpose/client/synthesis.h"
 #include "interpose/wire/database_codec.h"
+#include "interpose/wire/framing.h"
 #include "interpose/wire/quantize.h"
 #include "interpose_test_helpers.h"
 
@@ -335,6 +337,44 @@ TEST(AvatarSynthesis, EveryScenarioKindSynthesizes) {
     EXPECT_TRUE(synthesizer().synthesize(update, kStart + 800.0, pose.view(), &detail))
         << update.ShortDebugString() << ": " << detail;
   }
+}
+
+// Wire size of each kind as relayed (server-assigned avatar id up to 16383, a
+// start time an hour into the server's life), framing and envelope included.
+std::size_t relayed_bytes(pb::ParameterUpdate update) {
+  update.set_avatar(16383);
+  update.set_start_ms(3'600'000);
+  pb::Envelope envelope;
+  *envelope.mutable_update() = std::move(update);
+  return wire::encode_frame(envelope).size();
+}
+
+TEST(WireSize, EveryKindAndAContinuedWalk) {
+  // At the origin (no anchor): the typical messages.
+  EXPECT_LE(relayed_bytes(reach_pose({-0.2f, 1.2f, 0.35f})), 24u);
+  EXPECT_LE(relayed_bytes(reach_motion({-0.25f, 1.15f, 0.4f})), 24u);
+  EXPECT_LE(relayed_bytes(walk(-12.5)), 24u);
+  pb::ParameterUpdate idle;
+  idle.mutable_idle();
+  EXPECT_LE(relayed_bytes(idle), 16u);
+  // A walk continued 40 m from the origin, turned, mid-stride: the anchor
+  // costs 4 varints more.
+  pb::ParameterUpdate continued = walk(-12.5);
+  *continued.mutable_anchor() = *client::make_anchor({25.0f, 1.2f, -40.0f}, 90.0, 0.6, nullptr);
+  const std::size_t walk_bytes = relayed_bytes(continued);
+  EXPECT_LE(walk_bytes, 38u);
+  // Reach after walking somewhere: same anchor without a phase.
+  pb::ParameterUpdate placed = reach_motion({-0.25f, 1.15f, 0.4f});
+  *placed.mutable_anchor() = *client::make_anchor({25.0f, 1.2f, -40.0f}, 90.0, 0.0, nullptr);
+  EXPECT_LE(relayed_bytes(placed), 40u);
+  // Text and helix grow with their content; a five-letter word fits 40.
+  EXPECT_LE(relayed_bytes(write("HELLO")), 40u);
+  EXPECT_LE(relayed_bytes(helix()), 36u);
+  std::cout << "relayed frame bytes: reach_pose " << relayed_bytes(reach_pose({-0.2f, 1.2f, 0.35f})) << ", reach_motion "
+            << relayed_bytes(reach_motion({-0.25f, 1.15f, 0.4f})) << ", walk " << relayed_bytes(walk(-12.5))
+            << ", continued walk " << walk_bytes << ", placed reach_motion " << relayed_bytes(placed) << ", write HELLO "
+            << relayed_bytes(write("HELLO")) << ", helix " << relayed_bytes(helix()) << ", idle " << relayed_bytes(idle)
+            << "\n";
 }
 
 TEST(AnchorQuantization, RoundsAndWraps) {
