@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "capture_checks.h"
 #include "interpose/motion/tracker_figure.h"
 #include "synthetic_takes.h"
@@ -129,6 +131,33 @@ TEST(CaptureGait, PlayedAtALabelTheGridReanalysesToTheLabel) {
     ASSERT_EQ(errors.size(), c.takes->size());
     for (std::size_t i = 0; i < errors.size(); ++i) EXPECT_LE(errors[i], c.tolerance) << report.clips[i].file;
   }
+}
+
+// A take that climbs only mid-way (a hill over 35-70 % of its travel, level
+// before and after, like the CMU 74 ramps after standing): its whole-take
+// slope averages the level parts in, the cycle the builder cuts mid-take
+// climbs the hill. The label is the cycle's, and the grid played at it
+// re-analyses to the label, not to the take's estimate.
+TEST(CaptureGait, SlopeLabelsComeFromTheCutCycleNotTheWholeTake) {
+  std::vector<capture::CaptureClip> takes = {synthetic_take("level", {0.0, 0.0, 1.0, 5.0, 1}),
+                                             synthetic_take("up13", {13.0, 0.0, 1.0, 5.0, 3})};
+  motions::Clip hill = capture::testing::synthetic_take_clip({0.0, 0.0, 1.0, 5.0, 2});
+  capture::testing::raise_hill(hill, 0.35, 0.70, 10.0);
+  hill.name = "hill";
+  std::string error;
+  auto hill_take = capture::make_capture("hill", motion::tracker_figure(), hill, {}, &error);
+  ASSERT_TRUE(hill_take) << error;
+  takes.insert(takes.begin() + 1, std::move(*hill_take));
+  capture::CaptureGaitReport report;
+  const auto db = capture::build_slope_gait(takes, {}, &report, &error);
+  ASSERT_TRUE(db) << error;
+  const capture::CaptureClipReport& h = report.clips[1];
+  std::printf("hill take: whole-take slope %.2f deg, cut cycle %.2f deg\n", h.take_parameter, h.parameter);
+  EXPECT_NEAR(h.parameter, 10.0f, 1.0f) << "the cycle is cut on the hill";
+  EXPECT_LT(h.take_parameter, h.parameter - 2.0f) << "the whole take averages the level parts in";
+  const auto errors = capture::testing::reanalysis_errors(*db, report, takes);
+  ASSERT_EQ(errors.size(), takes.size());
+  for (std::size_t i = 0; i < errors.size(); ++i) EXPECT_LE(errors[i], 0.2) << report.clips[i].file;
 }
 
 TEST(CaptureGait, RejectsMismatchedSkeletonsRejectedTakesAndEqualParameters) {

@@ -3,6 +3,7 @@
 // the built-in walker (motions/synthetic_walker.h), for the capture tests
 // that must not depend on ../shared/mocap.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -38,6 +39,27 @@ inline void bend_walk(motions::Clip& clip, double omega_rad_s, double speed_m_s)
                                         static_cast<float>(z0 + radius * std::sin(theta))));
       const motion::Quat turn = glm::angleAxis(static_cast<float>(theta), motion::Vec3(0.0f, 1.0f, 0.0f));
       pose.set_orientation(s, glm::normalize(turn * pose.orientation(s)));
+    }
+  }
+}
+
+// Raises a level +z walk over a hill: every point at distance s along z
+// (from the first frame's root) rises by tan(slope) x the length of [s0, s]
+// within [begin, end] x the root's whole travel, so the walk climbs at
+// `slope_deg` between those fractions of its travel and is level elsewhere
+// (a stance foot, whose z does not change, stays put). A whole-take estimate
+// then averages the hill with the level parts; a cycle cut mid-hill does not.
+inline void raise_hill(motions::Clip& clip, double begin, double end, double slope_deg) {
+  const float z0 = clip.frame(0).position(0).z;
+  const double travel = clip.frame(clip.frame_count() - 1).position(0).z - z0;
+  const double rise_per_m = std::tan(slope_deg * std::numbers::pi / 180.0);
+  for (std::size_t f = 0; f < clip.frame_count(); ++f) {
+    const motion::PoseView pose = clip.frame(f);
+    for (std::size_t s = 0; s < clip.segment_count; ++s) {
+      motion::Vec3 p = pose.position(s);
+      const double along = std::clamp((p.z - z0) / travel, begin, end) - begin;
+      p.y += static_cast<float>(rise_per_m * along * travel);
+      pose.set_position(s, p);
     }
   }
 }
