@@ -56,7 +56,11 @@ struct Bot {
 // Per io thread: no sharing on the receive path.
 struct ThreadTotals {
   std::uint64_t deliveries = 0, anomalies = 0, synthesis_failures = 0, window_sent = 0;
+  // Wire size of relayed updates, measured by one receiver per sender (every
+  // receiver gets the same frame, so the mean is the same and ByteSizeLong
+  // runs once per update instead of once per delivery).
   double frame_bytes = 0;
+  std::uint64_t frames_measured = 0;
   std::vector<float> latencies_ms;
   std::string kind_error;  // the first bot whose database cannot take --kind
 };
@@ -107,6 +111,10 @@ LoadReport run_load(const LoadOptions& options) {
   std::vector<Bot> bots(n);
   std::vector<ThreadTotals> totals(threads);
   std::vector<std::uint32_t> bot_of_avatar;  // by avatar id (server ids are small and dense); n = none
+  // The two lowest joined bots: measurer[0] measures every sender's frame
+  // sizes but its own, measurer[1] measurer[0]'s. Set, like bot_of_avatar,
+  // before any update is sent.
+  std::array<std::uint32_t, 2> measurer{n, n};
   // [sender * n + receiver]: one update reaches every receiver at about the
   // same time, so its counters are adjacent in memory. Each element is only
   // touched by its receiver's thread.
@@ -217,7 +225,10 @@ LoadReport run_load(const LoadOptions& options) {
       if (sent_at >= window_start.load(std::memory_order_relaxed) && sent_at < window_end.load(std::memory_order_relaxed)) {
         ++mine.deliveries;
         mine.latencies_ms.push_back(static_cast<float>(static_cast<double>(ns(now) - sent_at) / 1e6));
-        mine.frame_bytes += static_cast<double>(frame_size(update));
+        if (i == measurer[s == measurer[0] ? 1 : 0]) {
+          mine.frame_bytes += static_cast<double>(frame_size(update));
+          ++mine.frames_measured;
+        }
       }
     };
     asio::post(io, [&, i] {
@@ -266,6 +277,10 @@ LoadReport run_load(const LoadOptions& options) {
     const std::uint32_t avatar = bots[i].avatar.load();
     if (avatar >= bot_of_avatar.size()) bot_of_avatar.resize(avatar + 1, n);
     bot_of_avatar[avatar] = i;
+    if (measurer[0] == n)
+      measurer[0] = i;
+    else if (measurer[1] == n)
+      measurer[1] = i;
   }
   std::vector<double> warm;
   for (std::uint32_t i = 1; i < n; ++i)
@@ -347,6 +362,7 @@ LoadReport run_load(const LoadOptions& options) {
 
   std::uint64_t window_sent = 0, deliveries = 0, anomalies = 0, synthesis_failures = 0;
   double frame_bytes_sum = 0;
+  std::uint64_t frames_measured = 0;
   std::vector<float> latencies_ms;
   for (ThreadTotals& t : totals) {
     window_sent += t.window_sent;
@@ -354,6 +370,7 @@ LoadReport run_load(const LoadOptions& options) {
     anomalies += t.anomalies;
     synthesis_failures += t.synthesis_failures;
     frame_bytes_sum += t.frame_bytes;
+    frames_measured += t.frames_measured;
     latencies_ms.insert(latencies_ms.end(), t.latencies_ms.begin(), t.latencies_ms.end());
     t.latencies_ms = {};
   }
@@ -368,7 +385,7 @@ LoadReport run_load(const LoadOptions& options) {
   report.latency_p90_ms = percentile(latencies_ms, 0.90);
   report.latency_p99_ms = percentile(latencies_ms, 0.99);
   report.latency_max_ms = latencies_ms.empty() ? 0 : latencies_ms.back();
-  report.update_frame_bytes = deliveries ? frame_bytes_sum / static_cast<double>(deliveries) : 0;
+  report.update_frame_bytes = frames_measured ? frame_bytes_sum / static_cast<double>(frames_measured) : 0;
   const double per_bot_rate = report.joined ? static_cast<double>(window_sent) / report.joined / report.seconds : 0;
   report.bytes_per_avatar_per_s = report.update_frame_bytes * per_bot_rate;
   report.pose_stream_bytes_per_avatar_per_s =
