@@ -199,6 +199,17 @@ void Client::handle(pb::Envelope& envelope) {
     }
     case pb::Envelope::kAvatarLeft: room_.erase(envelope.avatar_left().avatar()); break;
     case pb::Envelope::kUpdate: {
+      if (envelope.update().avatar() == avatar_) {
+        // The server relays our updates to the others only; one with our id
+        // is its validated version of our last update (it clamped something):
+        // adopt it, so that our own synthesis matches everyone's.
+        AvatarReplica& self = room_[avatar_];
+        self.update.Swap(envelope.mutable_update());
+        self.prepared = {};
+        own_update_ = self.update;
+        ++stats_.own_updates_corrected;
+        break;
+      }
       AvatarReplica& r = room_[envelope.update().avatar()];
       r.avatar = envelope.update().avatar();
       replace_update(r, envelope.mutable_update());  // no copy; the envelope is parsed into again
@@ -403,7 +414,10 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
       if (!synthesizer_->continuation_anchor(*current, static_cast<double>(update.start_ms()), update, heading, &anchor,
                                              error))
         return false;
-      *update.mutable_anchor() = anchor;
+      if (anchor.ByteSizeLong() == 0)
+        update.clear_anchor();  // the origin: absent costs nothing on the wire, an empty message 2 bytes
+      else
+        *update.mutable_anchor() = anchor;
     }
   }
   pb::Envelope envelope;

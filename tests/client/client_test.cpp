@@ -164,6 +164,11 @@ TEST_F(Room, UpdatesReachTheOtherReplica) {
   EXPECT_EQ(seen.reach_pose().x_mm(), -300);
   EXPECT_EQ(seen.start_ms(), a_->room().at(a_->avatar()).update.start_ms());
   EXPECT_EQ(b_->stats().updates_received, 1u);
+  // A second reach continues the first (SendPlacement::kContinue): standing
+  // at the origin, so no anchor bytes go on the wire.
+  send(*a_, reach(-0.2f, 1.1f, 0.3f));
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 2; }));
+  EXPECT_FALSE(b_->room().at(a_->avatar()).update.has_anchor());
 }
 
 TEST_F(Room, RemoteSynthesisIsBitIdenticalToTheSendersOwn) {

@@ -66,6 +66,7 @@ struct ClientStats {
   std::uint64_t databases_from_cache = 0;
   std::uint64_t updates_sent = 0;
   std::uint64_t updates_received = 0;
+  std::uint64_t own_updates_corrected = 0;    // the server clamped one of ours and sent back its version
   std::uint64_t bytes_sent = 0;
   std::uint64_t bytes_received = 0;
   std::uint64_t errors_received = 0;
