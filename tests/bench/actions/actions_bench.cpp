@@ -38,24 +38,33 @@ void BM_ReachMotionWhole_2s_120Hz(benchmark::State& state) {
 }
 BENCHMARK(BM_ReachMotionWhole_2s_120Hz)->Unit(benchmark::kMicrosecond);
 
+// On the grid's near face, between nodes: the refinement stalls (33.7 mm)
+// and the key-residual correction applies (reach_motion.h).
+const Vec3 kFaceTarget(-0.08f, 1.30f, 0.25f);
+
 // The plan alone (window once per target, refinement at the key instant).
-void BM_ReachMotionPlan(benchmark::State& state) {
+void run_plan(benchmark::State& state, const Vec3& target) {
   const auto& d = actions_data();
   motion::Pose key(6);
   ReachMotionPlan plan;
   for (auto _ : state) {
-    if (!ReachMotionPlanJob{&d.motion_space, kTarget, {}, key.view(), &plan}.Run()) state.SkipWithError("plan");
+    if (!ReachMotionPlanJob{&d.motion_space, target, {}, key.view(), &plan}.Run()) state.SkipWithError("plan");
     benchmark::DoNotOptimize(plan.key_error_m);
   }
+  state.counters["iterations"] = plan.iterations;
+  state.counters["corrected"] = plan.corrected ? 1.0 : 0.0;
 }
+void BM_ReachMotionPlan(benchmark::State& state) { run_plan(state, kTarget); }
 BENCHMARK(BM_ReachMotionPlan);
+void BM_ReachMotionPlanFaceTarget(benchmark::State& state) { run_plan(state, kFaceTarget); }
+BENCHMARK(BM_ReachMotionPlanFaceTarget);
 
 // One frame of a planned reach motion at a new instant each call.
-void BM_ReachMotionFrame(benchmark::State& state) {
+void run_frame(benchmark::State& state, const Vec3& target) {
   const auto& d = actions_data();
   motion::Pose key(6), out(6);
   ReachMotionPlan plan;
-  if (!ReachMotionPlanJob{&d.motion_space, kTarget, {}, key.view(), &plan}.Run()) state.SkipWithError("plan");
+  if (!ReachMotionPlanJob{&d.motion_space, target, {}, key.view(), &plan}.Run()) state.SkipWithError("plan");
   double t = 0.0;
   for (auto _ : state) {
     t += 1.0 / 97.0;
@@ -65,7 +74,10 @@ void BM_ReachMotionFrame(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
+void BM_ReachMotionFrame(benchmark::State& state) { run_frame(state, kTarget); }
 BENCHMARK(BM_ReachMotionFrame);
+void BM_ReachMotionFrameFaceTarget(benchmark::State& state) { run_frame(state, kFaceTarget); }
+BENCHMARK(BM_ReachMotionFrameFaceTarget);
 
 // Stateless: plan + frame every call (what a client does without caching).
 void BM_ReachMotionStatelessFrame(benchmark::State& state) {
