@@ -24,17 +24,20 @@ TEST(ActionsNoAllocation, ReachMotionJobs) {
   const auto& d = fixture::actions_data();
   motion::Pose key(6), out(6);
   ReachMotionPlan plan;
-  const Vec3 target(-0.27f, 1.31f, 0.33f);
   std::vector<float> clip(400 * motion::pose_float_count(6));
-  bool ok = true;
-  const long n = allocations_during([&] {
-    ok &= ReachMotionPlanJob{&d.motion_space, target, {}, key.view(), &plan}.Run().ok();
-    ok &= ReachMotionFrameJob{&plan, 0.4, out.view()}.Run().ok();
-    ok &= ReachMotionClipJob{&plan, 120.0, reach_motion_frame_count(plan, 120.0), clip}.Run().ok();
-    ok &= ReachMotionJob{&d.motion_space, target, {}, 0.7, out.view(), key.view(), &plan}.Run().ok();
-  });
-  EXPECT_TRUE(ok);
-  EXPECT_EQ(n, 0);
+  // An interior target and one on the near face (key-residual correction).
+  for (const Vec3& target : {Vec3(-0.27f, 1.31f, 0.33f), Vec3(-0.08f, 1.30f, 0.25f)}) {
+    bool ok = true;
+    const long n = allocations_during([&] {
+      ok &= ReachMotionPlanJob{&d.motion_space, target, {}, key.view(), &plan}.Run().ok();
+      ok &= ReachMotionFrameJob{&plan, 0.4, out.view()}.Run().ok();
+      ok &= ReachMotionClipJob{&plan, 120.0, reach_motion_frame_count(plan, 120.0), clip}.Run().ok();
+      ok &= ReachMotionJob{&d.motion_space, target, {}, 0.7, out.view(), key.view(), &plan}.Run().ok();
+    });
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(plan.corrected, target.z == 0.25f);
+    EXPECT_EQ(n, 0);
+  }
 }
 
 TEST(ActionsNoAllocation, HelixAndWritingJobs) {
