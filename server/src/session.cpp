@@ -261,6 +261,11 @@ void Session::handle_update(pb::ParameterUpdate& update) {
     send_error(pb::ERROR_INVALID_PARAMETER, "update rejected: " + result.error);
     return;
   }
+  if (result.modified()) {  // the sender adopts what everyone else plays (it carries its own avatar id)
+    pb::Envelope echo;
+    *echo.mutable_update() = update;
+    send(echo);
+  }
   state_->relay_update(this, update);
 }
 

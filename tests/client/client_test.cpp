@@ -188,6 +188,19 @@ TEST_F(Room, RemoteSynthesisIsBitIdenticalToTheSendersOwn) {
   }
 }
 
+TEST_F(Room, AClampedUpdateIsAdoptedByItsSender) {
+  send(*a_, reach(-5.0f, 1.2f, 0.4f));  // x far outside the reach grid: the server clamps it
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1 && a_->stats().own_updates_corrected == 1; }));
+  EXPECT_EQ(a_->room().at(a_->avatar()).update.reach_pose().x_mm(), b_->room().at(a_->avatar()).update.reach_pose().x_mm());
+  const std::size_t segments = a_->database()->skeleton().segment_count();
+  motion::Pose mine(segments), theirs(segments);
+  const double t = a_->server_time_ms();
+  ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
+  ASSERT_TRUE(b_->synthesize(a_->avatar(), t, theirs.view()));
+  EXPECT_TRUE(bit_identical(mine, theirs));
+  EXPECT_EQ(a_->stats().warnings_received, 1u);
+}
+
 TEST_F(Room, LateJoinerSynthesizesTheCurrentState) {
   send(*a_, wave(40.0f));
   ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));

@@ -107,6 +107,10 @@ TEST_F(Limits, OutOfRangeParameterIsClampedWithAWarning) {
   ASSERT_TRUE(warning);
   EXPECT_EQ(warning->warning().code(), pb::WARNING_PARAMETER_CLAMPED);
   EXPECT_NE(warning->warning().message().find("reach_pose x"), std::string::npos) << warning->warning().message();
+  // The offender gets the version everyone plays back, under its own id.
+  auto echo = offender.receive_body(pb::Envelope::kUpdate);
+  ASSERT_TRUE(echo);
+  EXPECT_EQ(echo->update().reach_pose().x_mm(), -600);
   for (RawClient* r : {sender_.get(), observer_.get()}) {
     auto e = r->receive_body(pb::Envelope::kUpdate);
     ASSERT_TRUE(e);

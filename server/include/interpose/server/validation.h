@@ -31,6 +31,14 @@ struct ValidationResult {
   std::string error;  // empty: accepted (possibly modified)
   std::vector<ValidationWarning> warnings;
   bool ok() const { return error.empty(); }
+  // A value the synthesis uses was changed (clamped parameter or start
+  // time): the sender must learn the relayed version, or its own synthesis
+  // would differ from everyone else's.
+  bool modified() const {
+    for (const ValidationWarning& w : warnings)
+      if (w.code == pb::WARNING_PARAMETER_CLAMPED || w.code == pb::WARNING_START_TIME_CLAMPED) return true;
+    return false;
+  }
 };
 
 ValidationResult validate_update(const motion::Database& database, const ServerConfig& config,
