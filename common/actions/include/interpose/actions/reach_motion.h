@@ -23,12 +23,15 @@
 //
 // Key-residual correction (options.correct_key_residual, on by default). On
 // the grid's faces the query cannot follow the target out of the box: between
-// nodes the interpolated, limb-enforced hand bulges off the face (measured on
+// nodes the interpolated hand bulges off the face (the forearm's slerped
+// orientation swings the hand on an arc about the lerped elbow; measured on
 // the default grid: up to 34 mm in front of the near face z = 0.25 m, 17 mm
 // below the top face y = 1.45 m), the query that would cancel it lies
-// outside the grid, and the clamped refinement stalls there (worst sweep
-// error 37 mm; interior targets converge to 0.01 mm). What remains of the
-// residual after the refinement is removed from the arm by a two-link
+// outside the grid, and the clamped refinement stalls there. Worst error over
+// a face-inclusive sweep: 37 mm with limb lengths enforced, 33 mm without, so
+// the cause is the interpolation plus the clamp, not the enforcement; a
+// larger grid would only move the faces. Interior targets converge to 0.01
+// mm. What the refinement leaves is removed from the arm by a two-link
 // correction of the site segment (a line link, e.g. the forearm hanging from
 // the shoulder point by the upper arm): the elbow bends so that |hand -
 // shoulder| = |target - shoulder|, then the whole arm swings about the
@@ -38,7 +41,8 @@
 // 10 s^3 - 15 s^4 + 6 s^5 from 0 at t = 0 to 1 at the key instant and the same
 // fall to 0 at the end (w = 0 leaves the frame untouched, so the motion
 // still starts and ends at rest). The target of the correction is the
-// target clamped to the grid box. Sweep of the whole box including its faces
+// target clamped to the grid box; it runs only when the refinement did not
+// converge. Sweep of the whole box including its faces
 // (tests/common/actions/reach_motion_test.cpp): worst key-instant error
 // below 0.01 mm with the correction.
 //
