@@ -168,7 +168,8 @@ int run_gait(const std::vector<std::string>& args) {
             << std::chrono::duration<double>(t2 - t1).count() << " s)\n";
   for (const capture::CaptureClipReport& c : report.clips) {
     std::cout << "  " << c.file << ": frames " << c.first_frame << ".." << c.last_frame << " of " << c.source_frames
-              << ", " << capture::gait_parameter_name(*family) << " " << c.parameter << ", cycle " << c.cycle_duration_s
+              << ", " << capture::gait_parameter_name(*family) << " " << c.parameter << " (cut cycle; whole take "
+              << c.take_parameter << "), cycle " << c.cycle_duration_s
               << " s, step " << c.step_length_m << " m, heading aligned " << c.heading_aligned_deg
               << " deg, seam " << c.seam_position_before_m << " -> " << c.seam_position_after_m << " m\n";
     for (const std::string& t : c.trims) std::cout << "    trimmed: " << t << "\n";
