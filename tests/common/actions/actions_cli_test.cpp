@@ -3,48 +3,28 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_runner.h"
+
 namespace {
+
+using interpose::testing::run_command;
+using interpose::testing::fresh_dir;
+using interpose::testing::slurp;
 
 using ::testing::HasSubstr;
 
-std::pair<std::string, int> run(const std::string& command) {
-  std::string output;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {"popen failed", -1};
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {output, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
-}
-
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::string kCli = INTERPOSE_CLI_PATH;
-
-std::filesystem::path fresh_dir(const char* name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 TEST(ActionsCli, SynthReachWritesBvhAndCsvAndTheHandReachesTheTarget) {
   const auto dir = fresh_dir("interpose_actions_cli_reach");
-  const auto [out, status] = run(kCli + " synth reach --target -0.15,1.25,0.38 --fps 60 --bvh " +
+  const auto [out, status] = run_command(kCli + " synth reach --target -0.15,1.25,0.38 --fps 60 --bvh " +
                                  (dir / "r.bvh").string() + " --csv " + (dir / "r.csv").string());
   ASSERT_EQ(status, 0) << out;
   EXPECT_THAT(out, HasSubstr("key-instant hand error"));
@@ -78,35 +58,35 @@ TEST(ActionsCli, SynthReachWritesBvhAndCsvAndTheHandReachesTheTarget) {
 TEST(ActionsCli, SynthHelixAndWriteReportTheirErrors) {
   const auto dir = fresh_dir("interpose_actions_cli_paths");
   const auto [helix, helix_status] =
-      run(kCli + " synth helix --centre -0.42,1.25,0.40 --radius 0.18 --pitch 0.03 --turns 1.5 --fps 30 --bvh " +
+      run_command(kCli + " synth helix --centre -0.42,1.25,0.40 --radius 0.18 --pitch 0.03 --turns 1.5 --fps 30 --bvh " +
           (dir / "h.bvh").string());
   ASSERT_EQ(helix_status, 0) << helix;
   EXPECT_THAT(helix, HasSubstr("hand departs from the path by max"));
   EXPECT_THAT(helix, HasSubstr("outside the reach grid"));
   EXPECT_TRUE(std::filesystem::exists(dir / "h.bvh"));
-  const auto [write, write_status] = run(kCli + " synth write --text HI --board-origin -0.05,1.12,0.42 --letter-height "
+  const auto [write, write_status] = run_command(kCli + " synth write --text HI --board-origin -0.05,1.12,0.42 --letter-height "
                                                 "0.07 --fps 30 --bvh " + (dir / "w.bvh").string());
   ASSERT_EQ(write_status, 0) << write;
   EXPECT_THAT(write, HasSubstr("pen-down hand-to-path error"));
 }
 
 TEST(ActionsCli, BadOptionsFailWithAClearMessage) {
-  const auto [v, vs] = run(kCli + " synth reach --target 1,x,2 --bvh /dev/null");
+  const auto [v, vs] = run_command(kCli + " synth reach --target 1,x,2 --bvh /dev/null");
   EXPECT_NE(vs, 0);
   EXPECT_THAT(v, HasSubstr("--target"));
-  const auto [r, rs] = run(kCli + " synth helix --centre 0,1,0.3 --radius 0 --pitch 0 --turns 1 --bvh /dev/null");
+  const auto [r, rs] = run_command(kCli + " synth helix --centre 0,1,0.3 --radius 0 --pitch 0 --turns 1 --bvh /dev/null");
   EXPECT_NE(rs, 0);
   EXPECT_THAT(r, HasSubstr("radius"));
-  const auto [t, ts] = run(kCli + " synth write --text 'A#' --board-origin 0,1.1,0.4 --letter-height 0.05 --bvh /dev/null");
+  const auto [t, ts] = run_command(kCli + " synth write --text 'A#' --board-origin 0,1.1,0.4 --letter-height 0.05 --bvh /dev/null");
   EXPECT_NE(ts, 0);
   EXPECT_THAT(t, HasSubstr("#"));
-  EXPECT_NE(run(kCli + " synth reach --target 0,1,0.3 --fps 0 --bvh /dev/null").second, 0);
-  EXPECT_NE(run(kCli + " synth reach --bvh /dev/null").second, 0);
+  EXPECT_NE(run_command(kCli + " synth reach --target 0,1,0.3 --fps 0 --bvh /dev/null").status, 0);
+  EXPECT_NE(run_command(kCli + " synth reach --bvh /dev/null").status, 0);
 }
 
 TEST(ActionsCli, FiguresMotionsWritesFourSvgFiles) {
   const auto dir = fresh_dir("interpose_actions_cli_figures");
-  const auto [out, status] = run(kCli + " figures motions --out " + dir.string());
+  const auto [out, status] = run_command(kCli + " figures motions --out " + dir.string());
   ASSERT_EQ(status, 0) << out;
   for (const char* name : {"reach_motions.svg", "helix.svg", "walk_cycles.svg", "writing.svg"}) {
     const std::string svg = slurp(dir / name);
