@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "allocation_counter.h"
-#include "interpose/catalog/default_database.h"
+#include "default_database.h"
 #include "interpose/client/scenario.h"
 #include "interpose/client/synthesis.h"
 #include "interpose/wire/database_codec.h"
@@ -24,15 +24,7 @@ namespace {
 
 using motion::Vec3;
 
-const motion::Database& db() {
-  static const motion::Database database = [] {
-    std::string error;
-    auto built = catalog::build_default_database(nullptr, &error);
-    if (!built) ADD_FAILURE() << error;
-    return std::move(*built);
-  }();
-  return database;
-}
+const motion::Database& db() { return default_database(); }
 
 // What a client holds: the default database after serialize -> parse.
 const motion::Database& received_db() {

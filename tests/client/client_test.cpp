@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "client_test_support.h"
-#include "interpose/catalog/default_database.h"
+#include "default_database.h"
 #include "interpose/client/scenario.h"
 #include "interpose/wire/digest.h"
 #include "interpose/wire/quantize.h"
@@ -253,9 +253,7 @@ class DefaultRoom : public Room {
   std::shared_ptr<const server::DistributedDatabase> database() override {
     static const std::shared_ptr<const server::DistributedDatabase> shared = [] {
       std::string error;
-      auto built = catalog::build_default_database(nullptr, &error);
-      EXPECT_TRUE(built) << error;
-      auto out = server::DistributedDatabase::Create(std::move(*built), {"default", "embedded", "tests"}, 32 * 1024, &error);
+      auto out = server::DistributedDatabase::Create(default_database(), {"default", "embedded", "tests"}, 32 * 1024, &error);
       EXPECT_TRUE(out) << error;
       return out;
     }();

@@ -2,21 +2,13 @@
 // rule, on the embedded default database.
 #include <gtest/gtest.h>
 
-#include "interpose/catalog/default_database.h"
+#include "default_database.h"
 #include "interpose/server/validation.h"
 
 namespace interpose::testing {
 namespace {
 
-const motion::Database& db() {
-  static const motion::Database database = [] {
-    std::string error;
-    auto built = catalog::build_default_database(nullptr, &error);
-    if (!built) ADD_FAILURE() << error;
-    return std::move(*built);
-  }();
-  return database;
-}
+const motion::Database& db() { return default_database(); }
 
 server::ValidationResult validate(pb::ParameterUpdate* update, std::uint32_t avatar = 7) {
   return server::validate_update(db(), server::ServerConfig{}, avatar, 100'000, update);
