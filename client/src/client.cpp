@@ -205,7 +205,7 @@ void Client::handle(pb::Envelope& envelope) {
         // adopt it, so that our own synthesis matches everyone's.
         AvatarReplica& self = room_[avatar_];
         self.update.Swap(envelope.mutable_update());
-        self.prepared = {};
+        self.prepared.reset();
         own_update_ = self.update;
         ++stats_.own_updates_corrected;
         break;
@@ -334,7 +334,7 @@ bool Client::finish_database(std::string bytes, bool from_cache) {
   database_ = std::make_shared<const motion::Database>(std::move(*database));
   database_id_ = manifest_.id();
   synthesizer_ = std::make_unique<Synthesizer>(*database_);
-  for (auto& [id, replica] : room_) replica.prepared = replica.prepared_previous = {};  // prepared for the old database
+  for (auto& [id, replica] : room_) replica.prepared.reset(), replica.prepared_previous.reset();  // for the old database
   stats_.database_ready = std::chrono::steady_clock::now();
   join();
   return true;
@@ -466,26 +466,25 @@ motion::JobStatus Client::synthesize(std::uint32_t avatar, double time_ms, motio
 void Client::replace_update(AvatarReplica& replica, pb::ParameterUpdate* update) {
   if (replica.has_update) {
     replica.previous.Swap(&replica.update);
-    replica.prepared_previous = std::move(replica.prepared);
+    replica.prepared_previous = std::move(replica.prepared);  // leaves prepared null
     replica.has_previous = true;
   }
   replica.update.Swap(update);
   replica.has_update = true;
-  replica.prepared = {};
 }
 
 const PreparedMotion* Client::prepared(const AvatarReplica& replica, bool previous, std::string* error) const {
-  AvatarReplica::Prepared& p = previous ? replica.prepared_previous : replica.prepared;
-  if (!p.ready) {
-    p.ready = true;
-    if (!synthesizer_->prepare(previous ? replica.previous : replica.update, &p.motion, &p.error) && p.error.empty())
-      p.error = "cannot be prepared";
+  std::unique_ptr<AvatarReplica::Prepared>& p = previous ? replica.prepared_previous : replica.prepared;
+  if (!p) {
+    p = std::make_unique<AvatarReplica::Prepared>();
+    if (!synthesizer_->prepare(previous ? replica.previous : replica.update, &p->motion, &p->error) && p->error.empty())
+      p->error = "cannot be prepared";
   }
-  if (!p.error.empty()) {
-    if (error) *error = p.error;
+  if (!p->error.empty()) {
+    if (error) *error = p->error;
     return nullptr;
   }
-  return &p.motion;
+  return &p->motion;
 }
 
 void Client::ping() {

@@ -34,6 +34,14 @@ bool bit_identical(const motion::Pose& a, const motion::Pose& b) {
          std::memcmp(a.view().floats().data(), b.view().floats().data(), a.view().floats().size_bytes()) == 0;
 }
 
+// A load generator keeps one replica per avatar in every bot (10^6 for 1000
+// bots): playback state lives out of line, made on first synthesis.
+TEST(Client, AReplicaIsSmall) {
+  EXPECT_LE(sizeof(client::AvatarReplica), 256u);
+  client::AvatarReplica replica;
+  EXPECT_EQ(replica.prepared, nullptr);
+}
+
 TEST(Client, ColdStartDownloadsTheDatabaseOnceIntoTheXdgCache) {
   TestServer server;
   TempDir dir;

@@ -86,14 +86,15 @@ struct AvatarReplica {
   // is sent a little ahead of its start, see ClientOptions::start_lead_ms).
   bool has_previous = false;
   pb::ParameterUpdate previous;
-  // Playback state, prepared from the updates on their first synthesis (not
-  // on receipt: a load generator receives far more updates than it renders).
+  // Playback state, prepared from an update on its first synthesis, not on
+  // receipt, and kept out of line (a PreparedMotion is ~5 KB): a load
+  // generator holds a replica of every avatar in every bot and receives far
+  // more updates than it renders.
   struct Prepared {
-    bool ready = false;
     PreparedMotion motion;
     std::string error;  // why it could not be prepared
   };
-  mutable Prepared prepared, prepared_previous;
+  mutable std::unique_ptr<Prepared> prepared, prepared_previous;  // null: not prepared yet
 };
 
 // How send_update places the motion in the world.
