@@ -31,7 +31,9 @@ struct ServerConfig {
   // in one write (one syscall here, one read at the receiver). A session that
   // has been quiet that long writes at once: this adds latency (at most this
   // much) only to a busy session. 0: write whenever the previous one is done.
-  std::chrono::microseconds write_coalesce{0};
+  // 2 ms halved the fan-out p99 at 1000 members x 1 update/s on loopback
+  // (BENCHMARKS.md, Network).
+  std::chrono::microseconds write_coalesce{2000};
   std::size_t database_chunk_bytes = 32 * 1024;  // chunk size of the database download
   std::string auth_token;                  // empty: no authentication
   Milliseconds stats_interval{10000};      // periodic stats log; 0 disables
