@@ -9,6 +9,7 @@
 
 #include "interpose/wire/database_codec.h"
 #include "interpose/wire/digest.h"
+#include "interpose/wire/quantize.h"
 
 namespace interpose::client {
 
@@ -204,6 +205,7 @@ void Client::handle(pb::Envelope& envelope) {
         // is its validated version of our last update (it clamped something):
         // adopt it, so that our own synthesis matches everyone's.
         AvatarReplica& self = room_[avatar_];
+        if (self.has_previous) wire::carry_anchor(self.previous, envelope.mutable_update());
         self.update.Swap(envelope.mutable_update());
         self.prepared.reset();
         own_update_ = self.update;
@@ -414,8 +416,9 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
       if (!synthesizer_->continuation_anchor(*current, static_cast<double>(update.start_ms()), update, heading, &anchor,
                                              error))
         return false;
-      if (anchor.ByteSizeLong() == 0)
-        update.clear_anchor();  // the origin: absent costs nothing on the wire, an empty message 2 bytes
+      // Anchors are sticky: the same placement as now goes as no bytes at all.
+      if (anchor.SerializeAsString() == wire::carried_anchor(self.update).SerializeAsString())
+        update.clear_anchor();
       else
         *update.mutable_anchor() = anchor;
     }
@@ -425,8 +428,8 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
   send(envelope);
   ++stats_.updates_sent;
   update.set_avatar(avatar_);
-  own_update_ = update;
   replace_update(self, &update);
+  own_update_ = self.update;  // resolved (sticky anchor carried), what a resumed session continues from
   return true;
 }
 
@@ -465,6 +468,7 @@ motion::JobStatus Client::synthesize(std::uint32_t avatar, double time_ms, motio
 
 void Client::replace_update(AvatarReplica& replica, pb::ParameterUpdate* update) {
   if (replica.has_update) {
+    wire::carry_anchor(replica.update, update);
     replica.previous.Swap(&replica.update);
     replica.prepared_previous = std::move(replica.prepared);  // leaves prepared null
     replica.has_previous = true;

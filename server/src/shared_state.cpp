@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "interpose/wire/framing.h"
+#include "interpose/wire/quantize.h"
 #include "session.h"
 
 namespace interpose::server {
@@ -99,8 +100,11 @@ void SharedState::relay_update(Session* from, const pb::ParameterUpdate& update)
   if (it == rooms_.end()) return;
   auto member = it->second.members.find(from->avatar());
   if (member != it->second.members.end()) {
+    // The snapshot holds the resolved anchor: a late joiner has no history.
+    pb::ParameterUpdate resolved = update;
+    if (member->second.has_update) wire::carry_anchor(member->second.last, &resolved);
     member->second.has_update = true;
-    member->second.last = update;
+    member->second.last = std::move(resolved);
   }
   counters_.updates_relayed.fetch_add(1, std::memory_order_relaxed);
   broadcast_locked(it->second, from->avatar(), frame);

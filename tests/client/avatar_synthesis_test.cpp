@@ -369,6 +369,61 @@ TEST(WireSize, EveryKindAndAContinuedWalk) {
             << "\n";
 }
 
+// One message describes a whole motion; streaming that motion as quantized
+// poses at 20 Hz (per pose: 16-bit quaternion components per segment + a
+// 32-bit root position, payload only: interpose-bots' comparison) costs
+// duration x 20 x pose bytes. Finite motions at their natural duration.
+TEST(WireSize, EachFiniteMotionCostsUnderAHundredthOfStreamingIt) {
+  const double pose_bytes = static_cast<double>(segments()) * 4 * 2 + 3 * 4;
+  struct Case {
+    const char* name;
+    pb::ParameterUpdate update;
+  };
+  // Anchors are sticky, so these are also what an avatar standing anywhere
+  // sends; only its first motion after walking there carries the anchor
+  // (below).
+  const Case cases[] = {{"reach_motion", reach_motion({-0.25f, 1.15f, 0.4f})},
+                        {"write HELLO", write("HELLO")},
+                        {"helix 2 turns", helix()}};
+  for (const Case& c : cases) {
+    client::PreparedMotion prepared;
+    ASSERT_TRUE(synthesizer().prepare(c.update, &prepared));
+    const double duration = c.update.has_reach_motion() ? prepared.reach_motion.duration_seconds : prepared.path.duration_seconds;
+    const double streamed = duration * 20.0 * pose_bytes;
+    const double ratio = streamed / static_cast<double>(relayed_bytes(c.update));
+    std::cout << c.name << ": " << duration << " s, " << relayed_bytes(c.update) << " B vs " << streamed
+              << " B streamed: " << ratio << "x\n";
+    EXPECT_GE(ratio, 100.0) << c.name;
+  }
+  pb::ParameterUpdate placed = reach_motion({-0.25f, 1.15f, 0.4f});
+  *placed.mutable_anchor() = *client::make_anchor({25.0f, 1.2f, -40.0f}, 90.0, 0.0, nullptr);
+  client::PreparedMotion prepared;
+  ASSERT_TRUE(synthesizer().prepare(placed, &prepared));
+  const double ratio = prepared.reach_motion.duration_seconds * 20.0 * pose_bytes / relayed_bytes(placed);
+  std::cout << "first reach_motion after walking 47 m (anchor on the wire): " << ratio << "x\n";
+  EXPECT_GE(ratio, 60.0);
+}
+
+TEST(StickyAnchor, AnUpdateWithoutAnchorKeepsThePreviousPlacementAndRestartsThePhase) {
+  pb::ParameterUpdate previous = walk(3.0);
+  *previous.mutable_anchor() = *client::make_anchor({4.0f, 0.3f, -2.0f}, 45.0, 0.7, nullptr);
+  pb::ParameterUpdate next = reach_motion({-0.25f, 1.15f, 0.4f});
+  wire::carry_anchor(previous, &next);
+  ASSERT_TRUE(next.has_anchor());
+  EXPECT_EQ(next.anchor().x_mm(), 4000);
+  EXPECT_EQ(next.anchor().z_mm(), -2000);
+  EXPECT_EQ(next.anchor().heading_cdeg(), 4500);
+  EXPECT_EQ(next.anchor().phase_q16(), 0u);
+  // An update's own anchor wins; without a previous anchor nothing is carried (the origin).
+  pb::ParameterUpdate own = reach_pose({-0.2f, 1.2f, 0.35f});
+  own.mutable_anchor()->set_x_mm(1);
+  wire::carry_anchor(previous, &own);
+  EXPECT_EQ(own.anchor().x_mm(), 1);
+  pb::ParameterUpdate first = reach_pose({-0.2f, 1.2f, 0.35f});
+  wire::carry_anchor(reach_pose({-0.1f, 1.2f, 0.35f}), &first);
+  EXPECT_FALSE(first.has_anchor());
+}
+
 TEST(AnchorQuantization, RoundsAndWraps) {
   std::string error;
   const auto a = client::make_anchor({1.2344f, -0.0006f, 2.0f}, 190.0, 1.25, &error);

@@ -305,6 +305,47 @@ TEST_F(DefaultRoom, EveryKindIsBitIdenticalOnEveryClientThroughContinuations) {
   EXPECT_EQ(a_->stats().checksums_mismatched, 0u);
 }
 
+// After walking somewhere the first standing motion carries the anchor; the
+// next ones send none (sticky), and replicas and a late joiner still agree.
+TEST_F(DefaultRoom, AStandingAvatarSendsNoAnchorBytesAfterTheFirst) {
+  pb::ParameterUpdate walk;
+  walk.mutable_walk()->set_slope_cdeg(0);
+  send(*a_, walk);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));
+  const std::uint64_t walked = a_->room().at(a_->avatar()).update.start_ms() + 3000;
+  pb::ParameterUpdate reach;
+  reach.mutable_reach_motion()->set_x_mm(-250), reach.mutable_reach_motion()->set_y_mm(1150);
+  reach.mutable_reach_motion()->set_z_mm(400);
+  reach.set_start_ms(walked);
+  send(*a_, reach);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 2; }));
+  const pb::Anchor placed = b_->room().at(a_->avatar()).update.anchor();
+  EXPECT_GT(placed.z_mm(), 2000);  // three seconds of walking
+  RawClient raw(server_->port());  // sees the frames as relayed
+  raw.enter(server_->database().id());
+  reach.set_start_ms(walked + 2500);
+  reach.mutable_reach_motion()->set_x_mm(-150);
+  send(*a_, reach);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 3; }));
+  const auto relayed = raw.receive_body(pb::Envelope::kUpdate);
+  ASSERT_TRUE(relayed);
+  EXPECT_FALSE(relayed->update().has_anchor());
+  EXPECT_LE(wire::encode_frame(*relayed).size(), 24u);
+  const pb::ParameterUpdate& resolved = b_->room().at(a_->avatar()).update;
+  EXPECT_EQ(resolved.anchor().SerializeAsString(), placed.SerializeAsString());  // carried
+  auto late = make("late");  // the snapshot holds the resolved anchor
+  EXPECT_EQ(late->room().at(a_->avatar()).update.anchor().SerializeAsString(), placed.SerializeAsString());
+  const std::size_t segments = a_->database()->skeleton().segment_count();
+  motion::Pose mine(segments), theirs(segments), joined(segments);
+  const double t = static_cast<double>(walked + 3000);
+  ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
+  ASSERT_TRUE(b_->synthesize(a_->avatar(), t, theirs.view()));
+  ASSERT_TRUE(late->synthesize(a_->avatar(), t, joined.view()));
+  EXPECT_TRUE(bit_identical(mine, theirs));
+  EXPECT_TRUE(bit_identical(mine, joined));
+  EXPECT_GT(mine.position(0).z, 2.0f);  // it reaches where it walked to, not at the origin
+}
+
 // A walk whose slope changes keeps going from where the avatar is, as every client sees it.
 TEST_F(DefaultRoom, WalkChangesContinueFromTheAvatarsPosition) {
   pb::ParameterUpdate walk;

@@ -47,6 +47,16 @@ std::optional<pb::Generic> make_generic(std::uint32_t grid, std::span<const floa
   return generic;
 }
 
+pb::Anchor carried_anchor(const pb::ParameterUpdate& previous) {
+  pb::Anchor anchor = previous.anchor();
+  anchor.set_phase_q16(0);
+  return anchor;
+}
+
+void carry_anchor(const pb::ParameterUpdate& previous, pb::ParameterUpdate* next) {
+  if (!next->has_anchor() && previous.has_anchor()) *next->mutable_anchor() = carried_anchor(previous);
+}
+
 void generic_values(const pb::Generic& generic, std::span<float> out) {
   for (std::size_t i = 0; i < out.size() && i < static_cast<std::size_t>(generic.values_size()); ++i)
     out[i] = value_from_milli(generic.values(static_cast<int>(i)));

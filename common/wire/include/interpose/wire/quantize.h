@@ -32,4 +32,13 @@ std::optional<pb::Generic> make_generic(std::uint32_t grid, std::span<const floa
 // Dequantized values of a Generic message.
 void generic_values(const pb::Generic& generic, std::span<float> out);
 
+// Anchors are sticky (protocol.proto): an update without one is played with
+// the anchor of the avatar's previous update, its position and heading, the
+// cycle phase restarting at 0 (none before the first update: the origin).
+// Server (room snapshot) and clients (replicas) resolve it with this one
+// function, in the relay order, so they agree.
+pb::Anchor carried_anchor(const pb::ParameterUpdate& previous);
+// Gives `next` the carried anchor when it has none and `previous` has one.
+void carry_anchor(const pb::ParameterUpdate& previous, pb::ParameterUpdate* next);
+
 }  // namespace interpose::wire
