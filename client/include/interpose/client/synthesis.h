@@ -15,7 +15,10 @@
 //                 synthesis::MotionFrameJob at the elapsed time (finite
 //                 motions clamp), cycle grids through GaitStepJob like walk.
 // Every pose is finally placed by the update's Anchor: rotated by its heading
-// about +y, then translated by its offset (protocol.proto).
+// about +y, then translated by its offset (protocol.proto). Anchors are
+// sticky on the wire; the Synthesizer takes an update whose anchor is already
+// resolved (wire::carry_anchor: the Client's replicas and the server's
+// snapshot do it), and an absent anchor here means the origin.
 //
 // Two steps, so that playback never allocates:
 //  - prepare(update) -> PreparedMotion: everything that costs more than a
