@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       ("bots,n", po::value(&o.bots)->default_value(o.bots), "bot connections")
       ("rate", po::value(&o.rate_hz)->default_value(o.rate_hz), "parameter changes per bot per second")
       ("threads", po::value(&o.threads)->default_value(o.threads), "io threads for the bots")
+      ("keep-replicas", po::bool_switch(&o.keep_replicas), "every bot keeps a replica of every avatar, like a full client")
       ("kind", po::value(&o.kind)->default_value(o.kind), "reach (ReachPose in the 'reach' grid) | walk (Generic over the 'walk' grid)")
       ("warmup-ms", po::value(&warmup_ms)->default_value(warmup_ms), "sending before the window")
       ("duration-ms", po::value(&duration_ms)->default_value(duration_ms), "measurement window")

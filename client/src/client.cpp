@@ -194,6 +194,7 @@ void Client::handle(pb::Envelope& envelope) {
     case pb::Envelope::kDatabaseChunk: handle_chunk(*envelope.mutable_database_chunk()); break;
     case pb::Envelope::kJoined: handle_joined(envelope.joined()); break;
     case pb::Envelope::kAvatarJoined: {
+      if (!options_.keep_replicas) break;
       AvatarReplica& r = room_[envelope.avatar_joined().avatar()];
       r.avatar = envelope.avatar_joined().avatar();
       break;
@@ -212,10 +213,14 @@ void Client::handle(pb::Envelope& envelope) {
         ++stats_.own_updates_corrected;
         break;
       }
+      ++stats_.updates_received;
+      if (!options_.keep_replicas) {
+        if (on_update) on_update(envelope.update());
+        break;
+      }
       AvatarReplica& r = room_[envelope.update().avatar()];
       r.avatar = envelope.update().avatar();
       replace_update(r, envelope.mutable_update());  // no copy; the envelope is parsed into again
-      ++stats_.updates_received;
       if (on_update) on_update(r.update);
       break;
     }
@@ -352,8 +357,10 @@ void Client::join() {
 void Client::handle_joined(const pb::Joined& joined) {
   avatar_ = joined.avatar();
   room_.clear();
-  for (std::uint32_t id : joined.members()) room_[id].avatar = id;
+  for (std::uint32_t id : joined.members())
+    if (options_.keep_replicas) room_[id].avatar = id;
   for (const pb::ParameterUpdate& u : joined.snapshot()) {
+    if (!options_.keep_replicas) break;
     AvatarReplica& r = room_[u.avatar()];
     r.avatar = u.avatar();
     pb::ParameterUpdate copy = u;

@@ -205,6 +205,7 @@ LoadReport run_load(const LoadOptions& options) {
     co.name = "bot" + std::to_string(i);
     co.cache_dir = cache;
     co.reconnect = false;
+    co.keep_replicas = options.keep_replicas;
     co.ping_interval = std::chrono::milliseconds(2000);
     asio::io_context& io = *ios[bot.thread];
     bot.client = std::make_unique<Client>(io.get_executor(), co);

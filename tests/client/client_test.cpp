@@ -209,6 +209,24 @@ TEST_F(Room, AClampedUpdateIsAdoptedByItsSender) {
   EXPECT_EQ(a_->stats().warnings_received, 1u);
 }
 
+TEST_F(Room, AClientWithoutReplicasSeesEveryUpdateButKeepsOnlyItsOwn) {
+  auto options = client_options(server_->port(), dir_.path(), "counter");
+  options.keep_replicas = false;
+  client::Client counter(io_.get_executor(), options);
+  std::vector<std::uint32_t> seen;
+  counter.on_update = [&](const pb::ParameterUpdate& u) { seen.push_back(u.avatar()); };
+  counter.start();
+  ASSERT_TRUE(run_until(io_, [&] { return counter.joined(); }));
+  send(*a_, reach(-0.3f, 1.2f, 0.4f));
+  send(*b_, reach(-0.2f, 1.1f, 0.3f));
+  ASSERT_TRUE(run_until(io_, [&] { return seen.size() == 2; }));
+  EXPECT_EQ(counter.stats().updates_received, 2u);
+  EXPECT_EQ(counter.room().size(), 1u);  // its own avatar only
+  EXPECT_TRUE(counter.room().count(counter.avatar()));
+  motion::Pose pose(counter.database()->skeleton().segment_count());
+  EXPECT_FALSE(counter.synthesize(a_->avatar(), counter.server_time_ms(), pose.view()));
+}
+
 TEST_F(Room, LateJoinerSynthesizesTheCurrentState) {
   send(*a_, wave(40.0f));
   ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1; }));

@@ -47,6 +47,10 @@ struct ClientOptions {
   std::uint32_t initial_pings = 5;           // quick pings right after the handshake
   Milliseconds initial_ping_spacing{10};
   std::uint32_t start_lead_ms = 50;          // own motions start this long after the estimated server now
+  // Keep a replica of every other avatar (needed to synthesize them). A load
+  // generator that only counts and times deliveries turns it off: updates of
+  // others then go to on_update only, and room() holds this client's own.
+  bool keep_replicas = true;
   bool reconnect = true;
   Milliseconds reconnect_min{100};
   Milliseconds reconnect_max{5000};

@@ -44,6 +44,11 @@ struct LoadOptions {
   // io threads; bot i lives on thread i % threads. Latency stays comparable:
   // all threads share the process's steady clock.
   std::size_t threads = 1;
+  // Bots keep no replicas of the others by default: they count and time
+  // deliveries, and a room of N bots would hold N^2 replicas (10^6 for 1000,
+  // each delivery a cache miss) and measure the bots' bookkeeping instead of
+  // the server. true: every bot is a full client (interpose-bots --keep-replicas).
+  bool keep_replicas = false;
 };
 
 struct LoadReport {
