@@ -42,9 +42,6 @@ struct Bot {
   std::unique_ptr<Client> client;
   std::unique_ptr<boost::asio::steady_timer> timer, check;
   std::size_t thread = 0;
-  // Written by the bot's thread, read by receivers on other threads.
-  std::unique_ptr<std::atomic<std::int64_t>[]> send_times;  // ring, steady-clock ns
-  std::atomic<std::uint64_t> sent{0};
   std::atomic<std::uint32_t> avatar{0};
   std::atomic<bool> pose_done{false};
   std::atomic<bool> stopped{false};
@@ -115,14 +112,18 @@ LoadReport run_load(const LoadOptions& options) {
   // sizes but its own, measurer[1] measurer[0]'s. Set, like bot_of_avatar,
   // before any update is sent.
   std::array<std::uint32_t, 2> measurer{n, n};
-  // [sender * n + receiver]: one update reaches every receiver at about the
-  // same time, so its counters are adjacent in memory. Each element is only
-  // touched by its receiver's thread.
+  // [receiver * n + sender]: a receiver's row is touched by its own thread
+  // only and stays in its cache while it drains a read of many senders'
+  // updates (perf: sender-major, this load was 43 % of the bookkeeping).
   std::vector<std::uint32_t> received(static_cast<std::size_t>(n) * n, 0);
   // Ring of send times per bot: ~10 s of updates in flight (power of two).
   std::size_t ring = 16;
   while (static_cast<double>(ring) < options.rate_hz * 10.0 + 16.0) ring *= 2;
   const std::size_t ring_mask = ring - 1;
+  // Written by each sender's thread, read by every receiver: flat arrays (not
+  // in Bot, 5 KB apart) so the receivers' lookups stay in cache.
+  std::vector<std::atomic<std::uint64_t>> sent_count(n);                         // updates sent per bot
+  std::vector<std::atomic<std::int64_t>> send_times(static_cast<std::size_t>(n) * ring);  // [bot * ring + k % ring], ns
   const double expected_guess = options.rate_hz * static_cast<double>(n) * static_cast<double>(n - 1) *
                                 std::chrono::duration<double>(options.duration).count();
   for (ThreadTotals& t : totals)
@@ -197,7 +198,6 @@ LoadReport run_load(const LoadOptions& options) {
     Bot& bot = bots[i];
     bot.thread = i % threads;
     bot.rng.seed(1234 + i);
-    bot.send_times = std::make_unique<std::atomic<std::int64_t>[]>(ring);
     ClientOptions co;
     co.host = options.host;
     co.port = options.port;
@@ -216,13 +216,13 @@ LoadReport run_load(const LoadOptions& options) {
       const auto now = Clock::now();
       if (update.avatar() >= bot_of_avatar.size() || bot_of_avatar[update.avatar()] == n) return;
       const std::uint32_t s = bot_of_avatar[update.avatar()];
-      const std::uint32_t k = received[static_cast<std::size_t>(s) * n + i]++;
-      const std::uint64_t sent = bots[s].sent.load(std::memory_order_acquire);
+      const std::uint32_t k = received[static_cast<std::size_t>(i) * n + s]++;
+      const std::uint64_t sent = sent_count[s].load(std::memory_order_acquire);
       if (k >= sent || sent - k > ring) {  // beyond what was sent, or older than the ring
         ++mine.anomalies;
         return;
       }
-      const std::int64_t sent_at = bots[s].send_times[k & ring_mask].load(std::memory_order_relaxed);
+      const std::int64_t sent_at = send_times[s * ring + (k & ring_mask)].load(std::memory_order_relaxed);
       if (sent_at >= window_start.load(std::memory_order_relaxed) && sent_at < window_end.load(std::memory_order_relaxed)) {
         ++mine.deliveries;
         mine.latencies_ms.push_back(static_cast<float>(static_cast<double>(ns(now) - sent_at) / 1e6));
@@ -306,13 +306,13 @@ LoadReport run_load(const LoadOptions& options) {
       if (b.client->joined()) {
         std::string error;
         const auto now = Clock::now();
-        const std::uint64_t k = b.sent.load(std::memory_order_relaxed);
-        b.send_times[k & ring_mask].store(ns(now), std::memory_order_relaxed);
+        const std::uint64_t k = sent_count[i].load(std::memory_order_relaxed);
+        send_times[i * ring + (k & ring_mask)].store(ns(now), std::memory_order_relaxed);
         // Published before the bytes leave: a receiver on another thread may
         // get the update before send_update returns.
-        b.sent.store(k + 1, std::memory_order_release);
+        sent_count[i].store(k + 1, std::memory_order_release);
         if (!b.client->send_update(make_update(b), &error)) {
-          b.sent.store(k, std::memory_order_release);
+          sent_count[i].store(k, std::memory_order_release);
         } else if (ns(now) >= window_start.load(std::memory_order_relaxed) &&
                    ns(now) < window_end.load(std::memory_order_relaxed)) {
           ++totals[b.thread].window_sent;
