@@ -7,8 +7,8 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <thread>
 
@@ -19,6 +19,16 @@ namespace interpose::testing {
 namespace {
 
 using ::testing::HasSubstr;
+
+// The integer after `key` in the first line holding `marker` (0: none).
+// (No std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.)
+int number_after(const std::string& text, const std::string& marker, const std::string& key) {
+  const std::size_t line = text.find(marker);
+  if (line == std::string::npos) return 0;
+  const std::size_t at = text.find(key, line);
+  if (at == std::string::npos || at > text.find('\n', line)) return 0;
+  return std::atoi(text.c_str() + at + key.size());
+}
 
 const std::string kServer = INTERPOSE_SERVER_PATH;
 const std::string kClient = INTERPOSE_CLIENT_PATH;
@@ -31,12 +41,9 @@ class ServerProcess {
                                               log_.string() + " 2>&1 & echo $!");
     pid_ = std::stoi(started.output);
     // It builds the database, then listens: bounded wait for the port in its log.
-    const std::regex listening("event=listening .*port=([0-9]+)");
     for (int i = 0; i < 300 && port_ == 0; ++i) {
-      std::smatch m;
-      const std::string text = slurp(log_);
-      if (std::regex_search(text, m, listening)) port_ = std::stoi(m[1]);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      port_ = number_after(slurp(log_), "event=listening", "port=");
+      if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
   ~ServerProcess() {
@@ -75,9 +82,7 @@ TEST(Executables, ClientsSynthesizeEveryAvatarAgreeAndRecordTheRoomToBvh) {
     EXPECT_THAT(out, HasSubstr(", failed 0"));
     EXPECT_THAT(out, HasSubstr("mismatched 0"));
     EXPECT_THAT(out, HasSubstr("errors 0"));
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(out, m, std::regex("matched ([0-9]+)"))) << out;
-    EXPECT_GT(std::stoi(m[1]), 0) << out;  // checksums of the other client's avatar were verified
+    EXPECT_GT(number_after(out, "pose checksums", "matched "), 0) << out;  // the other client's avatar was verified
   }
   EXPECT_THAT(mixed.output, HasSubstr("recorded 2 avatars"));
 
