@@ -36,6 +36,19 @@ bool bit_identical(const motion::Pose& a, const motion::Pose& b) {
 
 // A load generator keeps one replica per avatar in every bot (10^6 for 1000
 // bots): playback state lives out of line, made on first synthesis.
+// Both clients synthesize `avatar` at server time t_ms, to the same bits.
+::testing::AssertionResult same_pose(const client::Client& a, const client::Client& b, std::uint32_t avatar,
+                                     double t_ms) {
+  const std::size_t segments = a.database()->skeleton().segment_count();
+  motion::Pose pa(segments), pb_(segments);
+  std::string detail;
+  if (!a.synthesize(avatar, t_ms, pa.view(), &detail)) return ::testing::AssertionFailure() << "first: " << detail;
+  if (!b.synthesize(avatar, t_ms, pb_.view(), &detail)) return ::testing::AssertionFailure() << "second: " << detail;
+  if (motion::validate_pose(pa.view()) != nullptr) return ::testing::AssertionFailure() << "invalid pose";
+  if (!bit_identical(pa, pb_)) return ::testing::AssertionFailure() << "poses differ at t " << t_ms;
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Client, AReplicaIsSmall) {
   EXPECT_LE(sizeof(client::AvatarReplica), 256u);
   client::AvatarReplica replica;
@@ -184,14 +197,9 @@ TEST_F(Room, RemoteSynthesisIsBitIdenticalToTheSendersOwn) {
     const std::uint64_t before = b_->stats().updates_received;
     send(*a_, round == 0 ? reach(-0.21f, 1.13f, 0.37f) : wave(27.5f));
     ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received > before; }));
-    const std::size_t segments = a_->database()->skeleton().segment_count();
     for (double t : {0.0, 123.0, 777.7, 5000.25}) {
       const double time_ms = static_cast<double>(a_->room().at(a_->avatar()).update.start_ms()) + t;
-      motion::Pose local(segments), remote(segments);
-      ASSERT_TRUE(a_->synthesize(a_->avatar(), time_ms, local.view())) << "round " << round;
-      ASSERT_TRUE(b_->synthesize(a_->avatar(), time_ms, remote.view()));
-      EXPECT_TRUE(bit_identical(local, remote)) << "round " << round << " t " << t;
-      EXPECT_EQ(motion::validate_pose(local.view()), nullptr);
+      EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), time_ms)) << "round " << round;
     }
   }
 }
@@ -200,12 +208,7 @@ TEST_F(Room, AClampedUpdateIsAdoptedByItsSender) {
   send(*a_, reach(-5.0f, 1.2f, 0.4f));  // x far outside the reach grid: the server clamps it
   ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 1 && a_->stats().own_updates_corrected == 1; }));
   EXPECT_EQ(a_->room().at(a_->avatar()).update.reach_pose().x_mm(), b_->room().at(a_->avatar()).update.reach_pose().x_mm());
-  const std::size_t segments = a_->database()->skeleton().segment_count();
-  motion::Pose mine(segments), theirs(segments);
-  const double t = a_->server_time_ms();
-  ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
-  ASSERT_TRUE(b_->synthesize(a_->avatar(), t, theirs.view()));
-  EXPECT_TRUE(bit_identical(mine, theirs));
+  EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), a_->server_time_ms()));
   EXPECT_EQ(a_->stats().warnings_received, 1u);
 }
 
@@ -233,12 +236,7 @@ TEST_F(Room, LateJoinerSynthesizesTheCurrentState) {
   auto late = make("late");
   ASSERT_TRUE(late->room().count(a_->avatar()));
   ASSERT_TRUE(late->room().at(a_->avatar()).has_update);
-  const std::size_t segments = late->database()->skeleton().segment_count();
-  motion::Pose mine(segments), theirs(segments);
-  const double t = a_->server_time_ms();
-  ASSERT_TRUE(late->synthesize(a_->avatar(), t, theirs.view()));
-  ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
-  EXPECT_TRUE(bit_identical(mine, theirs));
+  EXPECT_TRUE(same_pose(*a_, *late, a_->avatar(), a_->server_time_ms()));
   EXPECT_TRUE(late->room().count(b_->avatar()));
 }
 
@@ -353,14 +351,11 @@ TEST_F(DefaultRoom, AStandingAvatarSendsNoAnchorBytesAfterTheFirst) {
   EXPECT_EQ(resolved.anchor().SerializeAsString(), placed.SerializeAsString());  // carried
   auto late = make("late");  // the snapshot holds the resolved anchor
   EXPECT_EQ(late->room().at(a_->avatar()).update.anchor().SerializeAsString(), placed.SerializeAsString());
-  const std::size_t segments = a_->database()->skeleton().segment_count();
-  motion::Pose mine(segments), theirs(segments), joined(segments);
   const double t = static_cast<double>(walked + 3000);
+  EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), t));
+  EXPECT_TRUE(same_pose(*a_, *late, a_->avatar(), t));
+  motion::Pose mine(a_->database()->skeleton().segment_count());
   ASSERT_TRUE(a_->synthesize(a_->avatar(), t, mine.view()));
-  ASSERT_TRUE(b_->synthesize(a_->avatar(), t, theirs.view()));
-  ASSERT_TRUE(late->synthesize(a_->avatar(), t, joined.view()));
-  EXPECT_TRUE(bit_identical(mine, theirs));
-  EXPECT_TRUE(bit_identical(mine, joined));
   EXPECT_GT(mine.position(0).z, 2.0f);  // it reaches where it walked to, not at the origin
 }
 
