@@ -357,14 +357,14 @@ void Client::join() {
 void Client::handle_joined(const pb::Joined& joined) {
   avatar_ = joined.avatar();
   room_.clear();
-  for (std::uint32_t id : joined.members())
-    if (options_.keep_replicas) room_[id].avatar = id;
-  for (const pb::ParameterUpdate& u : joined.snapshot()) {
-    if (!options_.keep_replicas) break;
-    AvatarReplica& r = room_[u.avatar()];
-    r.avatar = u.avatar();
-    pb::ParameterUpdate copy = u;
-    replace_update(r, &copy);
+  if (options_.keep_replicas) {
+    for (std::uint32_t id : joined.members()) room_[id].avatar = id;
+    for (const pb::ParameterUpdate& u : joined.snapshot()) {
+      AvatarReplica& r = room_[u.avatar()];
+      r.avatar = u.avatar();
+      pb::ParameterUpdate copy = u;
+      replace_update(r, &copy);
+    }
   }
   AvatarReplica& self = room_[avatar_];
   self.avatar = avatar_;
@@ -415,8 +415,8 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
   AvatarReplica& self = room_[avatar_];
   self.avatar = avatar_;
   if (placement == SendPlacement::kContinue && synthesizer_ && self.has_update) {
-    std::string why;
-    if (const PreparedMotion* current = prepared(self, false, &why)) {
+    // A current motion that cannot be prepared has no pose to continue from: sent as given.
+    if (const PreparedMotion* current = prepared(self, false, nullptr)) {
       std::optional<double> heading;
       if (update.has_anchor()) heading = static_cast<double>(update.anchor().heading_cdeg()) / 100.0;
       pb::Anchor anchor;

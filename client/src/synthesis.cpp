@@ -25,10 +25,13 @@ constexpr const char* kCannotPrepare = "synthesis: the update cannot be prepared
 constexpr std::uint32_t kReachIterations = 6;
 constexpr float kReachTolerance = 1e-4f;
 
-Quat about_x(double degrees) {
+// Rotation by `degrees` about a coordinate axis (0 = x, 1 = y, 2 = z), by the
+// deterministic sine and cosine of the half angle.
+Quat about_axis(int axis, double degrees) {
   double s = 0.0, c = 1.0;
   actions::sincos_turns(degrees / 720.0, &s, &c);  // half angle, in turns
-  return Quat(static_cast<float>(c), static_cast<float>(s), 0.0f, 0.0f);
+  const float sine = static_cast<float>(s);
+  return Quat(static_cast<float>(c), axis == 0 ? sine : 0.0f, axis == 1 ? sine : 0.0f, axis == 2 ? sine : 0.0f);
 }
 
 void place(const Placement& placement, motion::PoseView pose) {
@@ -55,11 +58,7 @@ JobStatus synthesize_grid(const motion::Database& database, std::size_t grid, st
   return synthesis::MotionFrameJob{&window, elapsed_s, out}.Run();
 }
 
-motion::Quat heading_rotation(double heading_deg) {
-  double s = 0.0, c = 1.0;
-  actions::sincos_turns(heading_deg / 720.0, &s, &c);
-  return Quat(static_cast<float>(c), 0.0f, static_cast<float>(s), 0.0f);
-}
+motion::Quat heading_rotation(double heading_deg) { return about_axis(1, heading_deg); }
 
 Placement placement_of(const pb::Anchor& anchor) {
   Placement p;
@@ -112,18 +111,23 @@ bool Synthesizer::prepare(const pb::ParameterUpdate& update, PreparedMotion* out
     why = "prepare: output is null";
   } else {
     *out = PreparedMotion{};
-    PreparedMotion prepared;
-    prepared.start_ms = static_cast<double>(update.start_ms());
-    prepared.placement = placement_of(update.anchor());
-    why = prepare_local(update, &prepared);
+    out->start_ms = static_cast<double>(update.start_ms());
+    out->placement = placement_of(update.anchor());
+    why = prepare_local(update, out);
     if (why.empty()) {
-      prepared.kind = update.kind_case();
-      *out = std::move(prepared);
+      out->kind = update.kind_case();
       return true;
     }
+    *out = PreparedMotion{};  // invalid, as documented
   }
   if (error) *error = why;
   return false;
+}
+
+std::string Synthesizer::missing_path_spaces() const {
+  if (!reach_) return missing_reach_;
+  if (!reach_motion_) return missing_reach_motion_;
+  return {};
 }
 
 std::string Synthesizer::prepare_local(const pb::ParameterUpdate& update, PreparedMotion* m) const {
@@ -169,12 +173,12 @@ std::string Synthesizer::prepare_local(const pb::ParameterUpdate& update, Prepar
       return ok;
     }
     case pb::ParameterUpdate::kWrite: {
-      if (!reach_ || !reach_motion_) return string("write: " + (reach_ ? missing_reach_motion_ : missing_reach_));
+      if (string why = missing_path_spaces(); !why.empty()) return "write: " + why;
       const pb::Write& w = update.write();
       const pb::BoardPose& b = w.board();
       // Heading 0: the board faces the figure (normal -z), text running along -x (the figure's left to right).
       const Quat orientation = heading_rotation(180.0 + static_cast<double>(b.heading_cdeg()) / 100.0) *
-                               about_x(static_cast<double>(b.tilt_cdeg()) / 100.0);
+                               about_axis(0, static_cast<double>(b.tilt_cdeg()) / 100.0);
       const writing::Board board = writing::Board::FromPose(
           Vec3(wire::metres_from_mm(b.x_mm()), wire::metres_from_mm(b.y_mm()), wire::metres_from_mm(b.z_mm())),
           orientation);
@@ -189,7 +193,7 @@ std::string Synthesizer::prepare_local(const pb::ParameterUpdate& update, Prepar
       return ok;
     }
     case pb::ParameterUpdate::kHelix: {
-      if (!reach_ || !reach_motion_) return string("helix: " + (reach_ ? missing_reach_motion_ : missing_reach_));
+      if (string why = missing_path_spaces(); !why.empty()) return "helix: " + why;
       const pb::Helix& h = update.helix();
       actions::Helix helix;
       helix.centre = Vec3(wire::metres_from_mm(h.centre_x_mm()), wire::metres_from_mm(h.centre_y_mm()),

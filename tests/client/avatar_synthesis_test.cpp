@@ -49,12 +49,10 @@ bool bit_identical(motion::PoseConstView a, motion::PoseConstView b) {
          std::memcmp(a.data, b.data, motion::pose_float_count(a.segment_count) * sizeof(float)) == 0;
 }
 
+// The reach-motion grid's site (the right hand) in a pose.
 Vec3 right_hand(motion::PoseConstView pose) {
-  for (const motion::SiteDef& site : db().skeleton().sites())
-    if (site.name == db().find_grid("reach_motion")->parameter_site)
-      return motion::transform_point(pose, static_cast<std::size_t>(site.segment), site.offset);
-  ADD_FAILURE() << "no reach site";
-  return Vec3(0.0f);
+  static const actions::ReachMotionSpace space = *actions::ReachMotionSpace::Create(db(), "reach_motion", nullptr);
+  return space.site_position(pose);
 }
 
 constexpr std::uint64_t kStart = 100'000;

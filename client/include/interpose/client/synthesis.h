@@ -127,6 +127,7 @@ class Synthesizer {
 
  private:
   std::string prepare_local(const pb::ParameterUpdate& update, PreparedMotion* out) const;  // "" or why not
+  std::string missing_path_spaces() const;  // "" when the helix and writing runtimes have their grids
   // Pose at elapsed_s after the start; for cycles *state_out (optional)
   // receives the gait state there.
   motion::JobStatus evaluate_at(const PreparedMotion& motion, double elapsed_s, motion::PoseView out,
