@@ -77,7 +77,7 @@ constexpr const char* kWalkKind = "walk";
 std::string kind_error(const std::string& kind, const motion::Database& db) {
   if (kind == kReachKind) return {};
   if (kind == kWalkKind) {
-    const motion::MotionGrid* g = db.find_grid(kWalkKind);
+    const motion::MotionGrid* g = db.find_grid(wire::kWalkGridName);
     if (g && g->grid.dimensions() == 1) return {};
     return "--kind walk: the served database has no 1-D grid 'walk'";
   }
@@ -142,7 +142,7 @@ LoadReport run_load(const LoadOptions& options) {
     if (!db || !kind_error(options.kind, *db).empty()) return update;
     if (options.kind == kWalkKind) {
       // A generic message over the walk grid's slope axis (a 1-D cycle grid).
-      const std::size_t grid = *db->find_grid_index(kWalkKind);
+      const std::size_t grid = *db->find_grid_index(wire::kWalkGridName);
       const motion::GridAxis axis = db->grids()[grid].grid.axis(0);
       const float slope[1] = {std::uniform_real_distribution<float>(axis.origin, axis.last())(bot.rng)};
       *update.mutable_generic() = *wire::make_generic(static_cast<std::uint32_t>(grid), slope, &error);

@@ -65,7 +65,7 @@ pb::ParameterUpdate Scenario::make(std::string_view kind, const motion::Database
     r->set_x_mm(x), r->set_y_mm(y), r->set_z_mm(z);
     return update;
   }
-  if (const motion::MotionGrid* grid = database.find_grid("reach_motion");
+  if (const motion::MotionGrid* grid = database.find_grid(wire::kReachMotionGridName);
       kind == "reach-motion" && grid && grid->grid.dimensions() == 3) {
     pb::ReachMotion* r = update.mutable_reach_motion();
     std::int32_t x, y, z;
@@ -73,7 +73,7 @@ pb::ParameterUpdate Scenario::make(std::string_view kind, const motion::Database
     r->set_x_mm(x), r->set_y_mm(y), r->set_z_mm(z);
     return update;
   }
-  if (const motion::MotionGrid* grid = database.find_grid("walk"); kind == "walk" && grid) {
+  if (const motion::MotionGrid* grid = database.find_grid(wire::kWalkGridName); kind == "walk" && grid) {
     const motion::GridAxis& slope = grid->grid.axis(0);
     update.mutable_walk()->set_slope_cdeg(static_cast<std::int32_t>(std::lround(uniform(slope.origin, slope.last()) * 100.0f)));
     if (step_ % 2 == 0) update.mutable_anchor()->set_heading_cdeg(std::uniform_int_distribution<int>(-18000, 18000)(rng_));

@@ -17,8 +17,6 @@ using motion::Vec3;
 namespace {
 
 constexpr double kQ16 = 65536.0;
-const char* kWalkGrid = "walk";
-const char* kReachMotionGrid = "reach_motion";
 constexpr const char* kCannotPrepare = "synthesis: the update cannot be prepared (see the detail)";
 
 // Reach-pose refinement: the same figures as the reach evaluation's default.
@@ -97,8 +95,8 @@ Synthesizer::Synthesizer(const motion::Database& database)
     reach_ = reach::ReachSpace::Create(database.skeleton(), *grid, &missing_reach_);
   else
     missing_reach_ = std::string("the database has no '") + wire::kReachGridName + "' grid";
-  reach_motion_ = actions::ReachMotionSpace::Create(database, kReachMotionGrid, &missing_reach_motion_);
-  if (auto walk = database.find_grid_index(kWalkGrid);
+  reach_motion_ = actions::ReachMotionSpace::Create(database, wire::kReachMotionGridName, &missing_reach_motion_);
+  if (auto walk = database.find_grid_index(wire::kWalkGridName);
       walk && database.grids()[*walk].kind == motion::MotionKind::kCycle && database.grids()[*walk].grid.dimensions() == 1)
     walk_grid_ = *walk;
   else

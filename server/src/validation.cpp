@@ -116,7 +116,7 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
       pb::Walk* walk = update->mutable_walk();
       std::int32_t slope = walk->slope_cdeg();
       IntRange slope_range{-config.max_slope_cdeg, config.max_slope_cdeg};
-      if (const motion::MotionGrid* grid = database.find_grid("walk"); grid && grid->grid.dimensions() >= 1)
+      if (const motion::MotionGrid* grid = database.find_grid(wire::kWalkGridName); grid && grid->grid.dimensions() >= 1)
         slope_range = axis_range(grid->grid.axis(0), 100.0);  // walk grid dimension 0: slope in degrees
       clamp_into(&slope, slope_range, "walk slope", "cdeg", &warnings);
       walk->set_slope_cdeg(slope);

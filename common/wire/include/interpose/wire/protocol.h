@@ -16,5 +16,10 @@ inline constexpr std::uint32_t kProtocolVersion = 2;
 // Name of the database grid that ReachPose / ReachMotion targets address: a
 // 3-dimensional grid over a site's position (x, y, z in metres).
 inline constexpr const char* kReachGridName = "reach";
+// The grid ReachMotion targets address (3-D over the hand position at the
+// key instant) and the one Walk addresses (a 1-D cycle grid over the slope,
+// degrees).
+inline constexpr const char* kReachMotionGridName = "reach_motion";
+inline constexpr const char* kWalkGridName = "walk";
 
 }  // namespace interpose::wire
