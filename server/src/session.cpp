@@ -326,8 +326,7 @@ void Session::do_write() {
     {
       std::lock_guard lock(queue_mutex_);
       if (queue_.empty()) {  // nothing to hold: the next delivery starts a write
-        writing_ = false;
-        if (closing_) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->close_now(self->close_reason_); });
+        stop_writing_locked();
         return;
       }
     }
@@ -340,8 +339,16 @@ void Session::do_write() {
   start_write();
 }
 
+// Nothing left to write (queue_mutex_ held): the next delivery starts a write;
+// a session marked closing closes now that its queue has drained.
+void Session::stop_writing_locked() {
+  writing_ = false;
+  if (closing_) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->close_now(self->close_reason_); });
+}
+
 void Session::start_write() {
   if (closed_) return;
+  std::size_t small_bytes = 0;  // of the frames taken, those copied into one run buffer
   {
     std::lock_guard lock(queue_mutex_);
     if (queue_.empty() && streaming_ && !closing_) {
@@ -356,14 +363,15 @@ void Session::start_write() {
       if (++next_chunk_ == db.chunk_count()) streaming_ = false;
     }
     if (queue_.empty()) {
-      writing_ = false;
-      if (closing_) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->close_now(self->close_reason_); });
+      stop_writing_locked();
       return;
     }
     std::size_t bytes = 0;
     while (!queue_.empty() && in_flight_.size() < kMaxWriteFrames &&
            (in_flight_.empty() || bytes + queue_.front()->size() <= kMaxWriteBytes)) {
-      bytes += queue_.front()->size();
+      const std::size_t size = queue_.front()->size();
+      bytes += size;
+      if (size <= kCopyFrameBytes) small_bytes += size;
       in_flight_.push_back(std::move(queue_.front()));
       queue_.pop_front();
     }
@@ -371,9 +379,6 @@ void Session::start_write() {
   // In order: runs of small frames as one copied buffer each, large frames
   // as they are. small_frames_ is reserved first, so appending never moves it
   // and the buffers into it stay valid.
-  std::size_t small_bytes = 0;
-  for (const auto& frame : in_flight_)
-    if (frame->size() <= kCopyFrameBytes) small_bytes += frame->size();
   small_frames_.reserve(small_bytes);
   bool in_run = false;
   for (const auto& frame : in_flight_) {

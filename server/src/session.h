@@ -60,6 +60,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void enqueue(std::shared_ptr<const std::string> frame, bool force);
   void do_write();
   void start_write();
+  void stop_writing_locked();  // queue_mutex_ held
   void on_write(boost::system::error_code ec, std::size_t bytes);
   void close_now(const std::string& reason);
   void arm_tick();

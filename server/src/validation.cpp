@@ -36,11 +36,6 @@ std::int64_t clamped(std::int64_t v, IntRange range, const std::string& what, co
   return c;
 }
 
-void clamp_into(std::int32_t* value, IntRange range, const std::string& what, const char* unit,
-                std::vector<ValidationWarning>* warnings) {
-  *value = static_cast<std::int32_t>(clamped(*value, range, what, unit, warnings));
-}
-
 // Clamps one integer field of a generated message in place, by its getter and setter.
 template <typename Message, typename T>
 void clamp_field(Message* message, T (Message::*get)() const, void (Message::*set)(T), IntRange range,
@@ -113,13 +108,11 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
       result.error = validate_reach(database, "reach_motion", update->mutable_reach_motion(), &warnings);
       break;
     case pb::ParameterUpdate::kWalk: {
-      pb::Walk* walk = update->mutable_walk();
-      std::int32_t slope = walk->slope_cdeg();
       IntRange slope_range{-config.max_slope_cdeg, config.max_slope_cdeg};
       if (const motion::MotionGrid* grid = database.find_grid(wire::kWalkGridName); grid && grid->grid.dimensions() >= 1)
         slope_range = axis_range(grid->grid.axis(0), 100.0);  // walk grid dimension 0: slope in degrees
-      clamp_into(&slope, slope_range, "walk slope", "cdeg", &warnings);
-      walk->set_slope_cdeg(slope);
+      clamp_field(update->mutable_walk(), &pb::Walk::slope_cdeg, &pb::Walk::set_slope_cdeg, slope_range, "walk slope",
+                  "cdeg", &warnings);
       break;
     }
     case pb::ParameterUpdate::kWrite: {
@@ -184,11 +177,11 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
         break;
       }
       for (int d = 0; d < generic->values_size(); ++d) {
-        std::int32_t v = generic->values(d);
-        clamp_into(&v, axis_range(grid.grid.axis(static_cast<std::size_t>(d)), 1000.0),
-                   "generic grid '" + grid.name + "' parameter '" + grid.parameter_names[static_cast<std::size_t>(d)] + "'",
-                   "milli-units", &warnings);
-        generic->set_values(d, v);
+        const std::int64_t c =
+            clamped(generic->values(d), axis_range(grid.grid.axis(static_cast<std::size_t>(d)), 1000.0),
+                    "generic grid '" + grid.name + "' parameter '" + grid.parameter_names[static_cast<std::size_t>(d)] + "'",
+                    "milli-units", &warnings);
+        generic->set_values(d, static_cast<std::int32_t>(c));
       }
       break;
     }

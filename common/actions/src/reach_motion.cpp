@@ -120,12 +120,17 @@ bool compute_correction(const ReachMotionSpace& space, motion::PoseConstView key
   return true;
 }
 
-// The plan's pose at t: the window's frame, limb lengths, the key-residual correction.
+// What follows the window's frame at t: limb lengths, the key-residual correction.
+JobStatus finish_frame(const ReachMotionPlan& plan, double t, motion::PoseView frame) {
+  if (JobStatus s = enforce(plan, frame); !s) return s;
+  apply_correction(plan, correction_weight(plan, t), frame);
+  return JobStatus::Ok();
+}
+
+// The plan's pose at t.
 JobStatus frame_at(const ReachMotionPlan& plan, double t, motion::PoseView output) {
   if (JobStatus s = synthesis::MotionFrameJob{&plan.window, t, output}.Run(); !s) return s;
-  if (JobStatus s = enforce(plan, output); !s) return s;
-  apply_correction(plan, correction_weight(plan, t), output);
-  return JobStatus::Ok();
+  return finish_frame(plan, t, output);
 }
 
 JobStatus validate_plan(const ReachMotionPlan* plan, const char* null_msg) {
@@ -270,8 +275,7 @@ JobStatus ReachMotionClipJob::Run() const {
   if (!plan->enforce_limb_lengths && !plan->corrected) return JobStatus::Ok();
   for (std::size_t k = 0; k < frame_count; ++k) {
     const motion::PoseView frame{output.data() + k * plan->window.floats_per_pose, plan->window.segment_count};
-    if (JobStatus s = enforce(*plan, frame); !s) return s;
-    apply_correction(*plan, correction_weight(*plan, static_cast<double>(k) / frame_rate_hz), frame);
+    if (JobStatus s = finish_frame(*plan, static_cast<double>(k) / frame_rate_hz, frame); !s) return s;
   }
   return JobStatus::Ok();
 }
