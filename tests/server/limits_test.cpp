@@ -140,6 +140,21 @@ TEST_F(Limits, StructurallyInvalidParameterIsRejected) {
   expect_others_unaffected();  // and nothing of the offender's reached them
 }
 
+TEST_F(Limits, AnAnchorPhaseBeyondOneCycleIsRejected) {
+  RawClient offender(server_->port());
+  offender.enter(id());
+  pb::Envelope bad;
+  bad.mutable_update()->mutable_idle();
+  bad.mutable_update()->mutable_anchor()->set_phase_q16(70000);
+  offender.send(bad);
+  auto error = offender.receive_body(pb::Envelope::kError);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->error().code(), pb::ERROR_INVALID_PARAMETER);
+  EXPECT_NE(error->error().message().find("phase_q16 = 70000"), std::string::npos) << error->error().message();
+  EXPECT_FALSE(error->error().fatal());
+  expect_others_unaffected();  // and nothing of the offender's reached them
+}
+
 TEST_F(Limits, NonFiniteParameterCannotBeQuantized) {
   std::string error;
   EXPECT_FALSE(wire::make_reach_pose({std::nanf(""), 1.0f, 0.0f}, &error));
