@@ -31,6 +31,15 @@ class Limits : public ::testing::Test {
     EXPECT_NE(offender.last_error()->message().find(needle), std::string::npos) << offender.last_error()->message();
   }
   void expect_others_unaffected() { expect_relay_works(*sender_, *observer_); }
+  // The offender's update is refused with a non-fatal ERROR_INVALID_PARAMETER naming the problem.
+  void expect_rejected(RawClient& offender, const pb::Envelope& update, const std::string& needle) {
+    offender.send(update);
+    auto error = offender.receive_body(pb::Envelope::kError);
+    ASSERT_TRUE(error);
+    EXPECT_EQ(error->error().code(), pb::ERROR_INVALID_PARAMETER);
+    EXPECT_NE(error->error().message().find(needle), std::string::npos) << error->error().message();
+    EXPECT_FALSE(error->error().fatal());
+  }
 
   std::unique_ptr<TestServer> server_;
   std::unique_ptr<RawClient> sender_, observer_;
@@ -125,18 +134,10 @@ TEST_F(Limits, StructurallyInvalidParameterIsRejected) {
   pb::Envelope bad;
   bad.mutable_update()->mutable_generic()->set_grid(7);  // no such grid
   bad.mutable_update()->mutable_generic()->add_values(1);
-  offender.send(bad);
-  auto error = offender.receive_body(pb::Envelope::kError);
-  ASSERT_TRUE(error);
-  EXPECT_EQ(error->error().code(), pb::ERROR_INVALID_PARAMETER);
-  EXPECT_NE(error->error().message().find("grid 7"), std::string::npos) << error->error().message();
-  EXPECT_FALSE(error->error().fatal());
+  expect_rejected(offender, bad, "grid 7");
   pb::Envelope none;
   none.mutable_update();
-  offender.send(none);
-  error = offender.receive_body(pb::Envelope::kError);
-  ASSERT_TRUE(error);
-  EXPECT_NE(error->error().message().find("no parameter kind"), std::string::npos);
+  expect_rejected(offender, none, "no parameter kind");
   expect_others_unaffected();  // and nothing of the offender's reached them
 }
 
@@ -146,12 +147,7 @@ TEST_F(Limits, AnAnchorPhaseBeyondOneCycleIsRejected) {
   pb::Envelope bad;
   bad.mutable_update()->mutable_idle();
   bad.mutable_update()->mutable_anchor()->set_phase_q16(70000);
-  offender.send(bad);
-  auto error = offender.receive_body(pb::Envelope::kError);
-  ASSERT_TRUE(error);
-  EXPECT_EQ(error->error().code(), pb::ERROR_INVALID_PARAMETER);
-  EXPECT_NE(error->error().message().find("phase_q16 = 70000"), std::string::npos) << error->error().message();
-  EXPECT_FALSE(error->error().fatal());
+  expect_rejected(offender, bad, "phase_q16 = 70000");
   expect_others_unaffected();  // and nothing of the offender's reached them
 }
 
