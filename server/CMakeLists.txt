@@ -10,7 +10,9 @@ add_library(interpose_server
 )
 add_library(interpose::server ALIAS interpose_server)
 target_include_directories(interpose_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(interpose_server PUBLIC interpose::wire interpose::motion Boost::headers spdlog::spdlog Threads::Threads)
+# interpose::writing (runtime stroke alphabet, depends only on motion): the
+# server accepts exactly the Write text the clients' layout can draw.
+target_link_libraries(interpose_server PUBLIC interpose::wire interpose::motion interpose::writing Boost::headers spdlog::spdlog Threads::Threads)
 
 add_executable(interpose-server src/main.cpp)
 # The embedded default database (common/catalog, offline builder code) is what

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "interpose/wire/protocol.h"
+#include "interpose/writing/alphabet.h"
 
 namespace interpose::server {
 namespace {
@@ -44,18 +46,48 @@ void clamp_field(Message* message, T (Message::*get)() const, void (Message::*se
   if (const std::int64_t c = clamped(v, range, what, unit, warnings); c != v) (message->*set)(static_cast<T>(c));
 }
 
+// Clamps a hand target to the box of grid `grid_name` (dimensions 0, 1, 2:
+// hand x, y, z in metres), the grid the client synthesizes this kind from
+// (client/src/synthesis.cpp: reach_pose from kReachGridName, reach_motion from
+// kReachMotionGridName), so every client plays back the clamped target.
 template <typename Target>
-std::string validate_reach(const motion::Database& database, const char* kind, Target* target,
+std::string validate_reach(const motion::Database& database, const char* kind, const char* grid_name, Target* target,
                            std::vector<ValidationWarning>* warnings) {
-  const motion::MotionGrid* grid = database.find_grid(wire::kReachGridName);
+  const motion::MotionGrid* grid = database.find_grid(grid_name);
   if (!grid || grid->grid.dimensions() != 3)
-    return std::string(kind) + ": the database has no 3-dimensional '" + wire::kReachGridName + "' grid";
-  clamp_field(target, &Target::x_mm, &Target::set_x_mm, axis_range(grid->grid.axis(0), 1000.0), std::string(kind) + " x",
-              "mm", warnings);
-  clamp_field(target, &Target::y_mm, &Target::set_y_mm, axis_range(grid->grid.axis(1), 1000.0), std::string(kind) + " y",
-              "mm", warnings);
-  clamp_field(target, &Target::z_mm, &Target::set_z_mm, axis_range(grid->grid.axis(2), 1000.0), std::string(kind) + " z",
-              "mm", warnings);
+    return std::string(kind) + ": the database has no 3-dimensional '" + grid_name + "' grid";
+  const std::string of_grid = " (grid '" + std::string(grid_name) + "')";
+  clamp_field(target, &Target::x_mm, &Target::set_x_mm, axis_range(grid->grid.axis(0), 1000.0),
+              std::string(kind) + " x" + of_grid, "mm", warnings);
+  clamp_field(target, &Target::y_mm, &Target::set_y_mm, axis_range(grid->grid.axis(1), 1000.0),
+              std::string(kind) + " y" + of_grid, "mm", warnings);
+  clamp_field(target, &Target::z_mm, &Target::set_z_mm, axis_range(grid->grid.axis(2), 1000.0),
+              std::string(kind) + " z" + of_grid, "mm", warnings);
+  return {};
+}
+
+// The text as writing::layout_text draws it: every byte a space (layout.h
+// gives it a width) or a glyph of the alphabet (find_glyph), and at least one
+// glyph. Empty when it is; otherwise the error naming the offending byte.
+std::string check_write_text(const std::string& text) {
+  bool drawn = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ') continue;
+    if (writing::find_glyph(c) != nullptr) {
+      drawn = true;
+      continue;
+    }
+    const auto byte = static_cast<unsigned char>(c);
+    char named[24];
+    if (byte >= 0x20 && byte < 0x7f)
+      std::snprintf(named, sizeof named, "'%c'", c);
+    else
+      std::snprintf(named, sizeof named, "byte 0x%02X", byte);
+    return "write: character " + std::string(named) + " at index " + std::to_string(i) +
+           " is not in the alphabet (A-Z, a-z, 0-9, space)";
+  }
+  if (!drawn) return "write: the text has nothing to write (only spaces)";
   return {};
 }
 
@@ -102,10 +134,12 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
   }
   switch (update->kind_case()) {
     case pb::ParameterUpdate::kReachPose:
-      result.error = validate_reach(database, "reach_pose", update->mutable_reach_pose(), &warnings);
+      result.error =
+          validate_reach(database, "reach_pose", wire::kReachGridName, update->mutable_reach_pose(), &warnings);
       break;
     case pb::ParameterUpdate::kReachMotion:
-      result.error = validate_reach(database, "reach_motion", update->mutable_reach_motion(), &warnings);
+      result.error = validate_reach(database, "reach_motion", wire::kReachMotionGridName,
+                                    update->mutable_reach_motion(), &warnings);
       break;
     case pb::ParameterUpdate::kWalk: {
       IntRange slope_range{-config.max_slope_cdeg, config.max_slope_cdeg};
@@ -126,12 +160,7 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
                        std::to_string(config.max_text_length);
         break;
       }
-      for (const char c : write->text())
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) {
-          result.error = "write: text holds a byte outside printable ASCII (" +
-                         std::to_string(static_cast<unsigned char>(c)) + ")";
-          break;
-        }
+      result.error = check_write_text(write->text());
       if (!result.error.empty()) break;
       pb::BoardPose* board = write->mutable_board();
       using B = pb::BoardPose;

@@ -151,6 +151,28 @@ TEST_F(Limits, AnAnchorPhaseBeyondOneCycleIsRejected) {
   expect_others_unaffected();  // and nothing of the offender's reached them
 }
 
+TEST_F(Limits, WriteTextOutsideTheAlphabetIsRejected) {
+  RawClient offender(server_->port());
+  offender.enter(id());
+  pb::Envelope bad;
+  bad.mutable_update()->mutable_write()->set_text("HI!");
+  bad.mutable_update()->mutable_write()->set_letter_height_mm(100);
+  expect_rejected(offender, bad, "character '!' at index 2 is not in the alphabet");
+  expect_others_unaffected();
+  // The offender stays in the room: its next, valid text is relayed, and it is
+  // the first of its updates the observer gets (the rejected one never was).
+  pb::Envelope good = bad;
+  good.mutable_update()->mutable_write()->set_text("HI");
+  offender.send(good);
+  for (;;) {
+    auto e = observer_->receive_body(pb::Envelope::kUpdate);
+    ASSERT_TRUE(e) << "the valid write was not relayed";
+    if (e->update().avatar() != offender.avatar()) continue;
+    EXPECT_EQ(e->update().write().text(), "HI");
+    break;
+  }
+}
+
 TEST_F(Limits, NonFiniteParameterCannotBeQuantized) {
   std::string error;
   EXPECT_FALSE(wire::make_reach_pose({std::nanf(""), 1.0f, 0.0f}, &error));

@@ -3,9 +3,15 @@
 // owns the avatar id and the start time: it overwrites the sender's avatar
 // field and sets start_ms (0 = now; otherwise clamped into
 // [now - max_start_lag_ms, now + max_start_lead_ms]). Values outside the
-// database grid's range are clamped and reported as warnings; structurally
-// wrong updates (no kind, unknown grid, wrong value count, empty text) are
-// rejected with an error. The Anchor's position and heading are clamped
+// database grid's range are clamped and reported as warnings: a ReachPose
+// target to the box of the 3-D wire::kReachGridName grid, a ReachMotion
+// target to the box of the 3-D wire::kReachMotionGridName grid (the grids the
+// clients synthesize them from; a missing one is an error). Structurally
+// wrong updates (no kind, unknown grid, wrong value count) are rejected with
+// an error, and so is Write text the stroke alphabet cannot write: empty,
+// longer than max_text_length, a byte other than a space or a character
+// writing::find_glyph draws (the error names it and its index), or spaces
+// only (writing::layout_text draws nothing). The Anchor's position and heading are clamped
 // like any coordinate; a phase beyond 65535 is an error. Quantized integers cannot be non-finite; clients
 // reject non-finite floats when they quantize (wire/quantize.h).
 
