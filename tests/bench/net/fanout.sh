@@ -5,11 +5,13 @@
 #   [SERVER_ARGS="interpose-server args"] tests/bench/net/fanout.sh <build-dir> [interpose-bots args...]
 # e.g. tests/bench/net/fanout.sh build/release --bots 1000 --rate 1 --duration-ms 10000
 #      SERVER_ARGS="--write-coalesce-us 0" tests/bench/net/fanout.sh build/release --bots 100 --rate 20
+# SERVER_PREFIX / BOTS_PREFIX run before each executable, e.g. "taskset -c 0"
+# and "taskset -c 1" to give each process its own core.
 set -euo pipefail
 build="${1:?build dir}"
 shift
 port=$(( 20000 + RANDOM % 20000 ))
-"$build/server/interpose-server" --port "$port" --log-level warn --stats-ms 0 --max-clients 5000 ${SERVER_ARGS:-} &
+${SERVER_PREFIX:-} "$build/server/interpose-server" --port "$port" --log-level warn --stats-ms 0 --max-clients 5000 ${SERVER_ARGS:-} &
 server=$!
 trap 'kill $server 2>/dev/null || true' EXIT
 sleep 0.5
@@ -17,7 +19,7 @@ ticks() { awk '{print $14 + $15}' "/proc/$server/stat"; }
 before=$(ticks)
 start=$(date +%s.%N)
 status=0
-timeout 300 "$build/client/interpose-bots" --port "$port" "$@" || status=$?
+${BOTS_PREFIX:-} timeout 300 "$build/client/interpose-bots" --port "$port" "$@" || status=$?
 end=$(date +%s.%N)
 after=$(ticks)
 hz=$(getconf CLK_TCK)
