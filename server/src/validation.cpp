@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "interpose/wire/protocol.h"
-#include "interpose/writing/alphabet.h"
+#include "interpose/writing/layout.h"
 
 namespace interpose::server {
 namespace {
@@ -63,31 +62,6 @@ std::string validate_reach(const motion::Database& database, const char* kind, c
               std::string(kind) + " y" + of_grid, "mm", warnings);
   clamp_field(target, &Target::z_mm, &Target::set_z_mm, axis_range(grid->grid.axis(2), 1000.0),
               std::string(kind) + " z" + of_grid, "mm", warnings);
-  return {};
-}
-
-// The text as writing::layout_text draws it: every byte a space (layout.h
-// gives it a width) or a glyph of the alphabet (find_glyph), and at least one
-// glyph. Empty when it is; otherwise the error naming the offending byte.
-std::string check_write_text(const std::string& text) {
-  bool drawn = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == ' ') continue;
-    if (writing::find_glyph(c) != nullptr) {
-      drawn = true;
-      continue;
-    }
-    const auto byte = static_cast<unsigned char>(c);
-    char named[24];
-    if (byte >= 0x20 && byte < 0x7f)
-      std::snprintf(named, sizeof named, "'%c'", c);
-    else
-      std::snprintf(named, sizeof named, "byte 0x%02X", byte);
-    return "write: character " + std::string(named) + " at index " + std::to_string(i) +
-           " is not in the alphabet (A-Z, a-z, 0-9, space)";
-  }
-  if (!drawn) return "write: the text has nothing to write (only spaces)";
   return {};
 }
 
@@ -160,8 +134,11 @@ ValidationResult validate_update(const motion::Database& database, const ServerC
                        std::to_string(config.max_text_length);
         break;
       }
-      result.error = check_write_text(write->text());
-      if (!result.error.empty()) break;
+      // The rule of writing::layout_text, so an accepted Write never fails to lay out on a client.
+      if (std::string why = writing::text_error(write->text()); !why.empty()) {
+        result.error = "write: " + why;
+        break;
+      }
       pb::BoardPose* board = write->mutable_board();
       using B = pb::BoardPose;
       clamp_field(board, &B::x_mm, &B::set_x_mm, coordinate, "write board x", "mm", &warnings);

@@ -15,14 +15,6 @@ namespace {
 bool positive(float v) { return std::isfinite(v) && v > 0.0f; }
 bool non_negative(float v) { return std::isfinite(v) && v >= 0.0f; }
 
-std::string describe(char c) {
-  const auto u = static_cast<unsigned char>(c);
-  if (u >= 0x20 && u < 0x7f) return std::string("'") + c + "'";
-  char buffer[16];
-  std::snprintf(buffer, sizeof buffer, "byte 0x%02X", u);
-  return buffer;
-}
-
 class PathBuilder {
  public:
   PathBuilder(const LayoutOptions& options, motion::Vec3 lift) : options_(options), lift_(lift) {}
@@ -61,6 +53,29 @@ class PathBuilder {
 
 }  // namespace
 
+std::string text_error(std::string_view text) {
+  bool anything = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ') continue;
+    if (find_glyph(c) != nullptr) {
+      anything = true;
+      continue;
+    }
+    const auto byte = static_cast<unsigned char>(c);
+    char named[16];
+    if (byte >= 0x20 && byte < 0x7f)
+      std::snprintf(named, sizeof named, "'%c'", c);
+    else
+      std::snprintf(named, sizeof named, "byte 0x%02X", byte);
+    return "character " + std::string(named) + " at index " + std::to_string(i) +
+           " is not in the alphabet (A-Z, a-z, 0-9, space)";
+  }
+  if (text.empty()) return "the text has nothing to write (empty)";
+  if (!anything) return "the text has nothing to write (only spaces)";
+  return {};
+}
+
 std::optional<HandPath> layout_text(std::string_view text, const Board& board, const LayoutOptions& options,
                                     std::string* error) {
   auto fail = [&](std::string why) -> std::optional<HandPath> {
@@ -84,15 +99,7 @@ std::optional<HandPath> layout_text(std::string_view text, const Board& board, c
   const motion::Vec3 normal = glm::normalize(glm::cross(right, up));
 
   // Validate every character before building anything.
-  bool anything = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == ' ') continue;
-    if (find_glyph(text[i]) == nullptr)
-      return fail("character " + describe(text[i]) + " at position " + std::to_string(i) +
-                  " is not in the alphabet (A-Z, a-z as capitals, 0-9, space)");
-    anything = true;
-  }
-  if (!anything) return fail("the text has nothing to write ('" + std::string(text) + "')");
+  if (std::string why = text_error(text); !why.empty()) return fail(std::move(why));
 
   const float h = options.letter_height;
   auto on_board = [&](float x_em, float y_em) { return board.origin + h * (x_em * right + y_em * up); };

@@ -191,14 +191,15 @@ TEST(WritingLayout, SpacesAdvanceWithoutInk) {
     EXPECT_EQ(lower.points[k].position, together.points[k].position);
 }
 
+// The text is checked by text_error (text_error_test.cpp), its message prefixed.
 TEST(WritingLayout, RejectsCharactersOutsideTheAlphabet) {
-  EXPECT_EQ(layout_error("AB#C"),
-            "writing: character '#' at position 2 is not in the alphabet (A-Z, a-z as capitals, 0-9, space)");
-  EXPECT_NE(layout_error("HI!").find("character '!' at position 2"), std::string::npos);
-  EXPECT_NE(layout_error("A\nB").find("character byte 0x0A at position 1"), std::string::npos);
-  EXPECT_NE(layout_error("\xC3\xA9").find("byte 0xC3 at position 0"), std::string::npos);
-  EXPECT_NE(layout_error("").find("nothing to write"), std::string::npos);
-  EXPECT_NE(layout_error("   ").find("nothing to write"), std::string::npos);
+  EXPECT_EQ(layout_error("AB#C"), "writing: character '#' at index 2 is not in the alphabet (A-Z, a-z, 0-9, space)");
+  for (const std::string_view text : {"HI!", "A\nB", "\xC3\xA9", "", "   "}) {
+    SCOPED_TRACE(std::string(text));
+    const std::string why = text_error(text);
+    ASSERT_FALSE(why.empty());
+    EXPECT_EQ(layout_error(text), "writing: " + why);
+  }
 }
 
 TEST(WritingLayout, RejectsBadBoardsAndOptions) {

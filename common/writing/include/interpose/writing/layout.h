@@ -66,11 +66,24 @@ struct HandSample {
   bool pen_down = false;  // on a pen-down segment
 };
 
-// Fails (nullopt, *error set) when: text holds a character outside the
-// alphabet (the message names it and its 0-based position), text has nothing
-// to draw (empty or spaces only), the board's right/up are not finite,
-// non-zero and orthogonal (|cos| > 1e-4; they are normalized otherwise), or an
-// option is out of range.
+// The rule for which texts layout_text draws, for anyone who must check a
+// text without laying it out (e.g. the server validating a Write): every byte
+// is a space or a character find_glyph draws (A-Z, a-z written as the
+// capitals, 0-9), and at least one is not a space. Returns "" when the text
+// is drawable; otherwise the reason, with no module prefix, naming the first
+// offending byte and its 0-based byte index in text:
+//   "character '!' at index 5 is not in the alphabet (A-Z, a-z, 0-9, space)"
+//   "character byte 0x09 at index 1 is not in the alphabet (...)"
+// (quoted when printable ASCII 0x20..0x7E, its hex byte value otherwise, so a
+// multi-byte UTF-8 character is named by its first byte), or
+//   "the text has nothing to write (empty)" / "... (only spaces)".
+// No length limit. Allocates only when it returns a message.
+std::string text_error(std::string_view text);
+
+// Fails (nullopt, *error set) when: text_error(text) is not empty (*error is
+// "writing: " + that message), the board's right/up are not finite, non-zero
+// and orthogonal (|cos| > 1e-4; they are normalized otherwise), or an option
+// is out of range. Options and board are checked before the text.
 std::optional<HandPath> layout_text(std::string_view text, const Board& board, const LayoutOptions& options,
                                     std::string* error);
 
