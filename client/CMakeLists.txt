@@ -3,6 +3,7 @@
 # are thin mains over it.
 add_library(interpose_client
   src/database_cache.cpp
+  src/database_registry.cpp
   src/synthesis.cpp
   src/clock_sync.cpp
   src/client.cpp

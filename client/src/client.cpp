@@ -34,6 +34,7 @@ Client::Client(asio::any_io_executor executor, ClientOptions options)
     : executor_(executor),
       options_(std::move(options)),
       cache_(options_.cache_dir.empty() ? DatabaseCache::default_dir() : options_.cache_dir),
+      registry_(options_.registry ? options_.registry : DatabaseRegistry::process()),
       resolver_(executor),
       ping_timer_(executor),
       reconnect_timer_(executor),
@@ -66,6 +67,7 @@ void Client::stop() {
   if (socket_) socket_->close(ec);
   ping_timer_.cancel();
   reconnect_timer_.cancel();
+  drop_database_tickets();
 }
 
 void Client::connect() {
@@ -101,10 +103,20 @@ void Client::on_connected(error_code ec) {
   h->set_protocol_version(wire::kProtocolVersion);
   h->set_auth_token(options_.auth_token);
   h->set_client_name(options_.name);
-  // The database already loaded (reconnect) or anything in the cache.
-  if (!database_id_.empty()) h->add_cached_database_ids(database_id_);
-  for (const std::string& id : cache_.ids())
-    if (id != database_id_) h->add_cached_database_ids(id);
+  // The database already loaded (reconnect), any this process holds, anything
+  // in the disk cache; each once.
+  auto offer = [h](const std::string& id) {
+    if (std::find(h->cached_database_ids().begin(), h->cached_database_ids().end(), id) ==
+        h->cached_database_ids().end())
+      h->add_cached_database_ids(id);
+  };
+  if (!database_id_.empty()) offer(database_id_);
+  offered_.clear();
+  for (auto& [id, database] : registry_->live()) {
+    offer(id);
+    offered_.push_back(std::move(database));
+  }
+  for (const std::string& id : cache_.ids()) offer(id);
   send(hello);
   do_read();
 }
@@ -173,6 +185,7 @@ void Client::disconnect(const std::string& reason) {
   writing_ = false;
   room_.clear();
   avatar_ = 0;
+  drop_database_tickets();  // another Client may download meanwhile
   if (!options_.reconnect) {
     state_ = ClientState::kStopped;
     return;
@@ -259,12 +272,34 @@ void Client::handle_welcome(const pb::Welcome& welcome) {
   pings_sent_ = 0;
   ping();
   if (database_ && database_id_ == manifest_.id()) {
+    offered_.clear();
     join();
     return;
   }
-  if (welcome.database_cached()) {
-    if (auto bytes = cache_.load(manifest_.id()); bytes && finish_database(std::move(*bytes), true)) return;
-    // Unreadable cache entry: fall through to a download.
+  acquire_database(welcome.database_cached());
+}
+
+void Client::acquire_database(bool on_disk) {
+  const std::string& id = manifest_.id();
+  DatabaseRegistry::DatabasePtr shared = registry_->find(id);
+  offered_.clear();  // after the look-up: what was offered is in use or unused
+  if (shared) {
+    ++stats_.databases_shared;
+    use_database(std::move(shared));
+    return;
+  }
+  if (on_disk) {
+    if (auto bytes = cache_.load(id)) {
+      finish_database(std::move(*bytes), true);  // joins, or disconnected: the entry is unusable
+      return;
+    }
+    // Unreadable or gone cache entry: a download.
+  }
+  // One download per registry: another Client downloading id is waited for.
+  if (!download_claim_ || download_claim_.id() != id) download_claim_ = registry_->claim(id);
+  if (!download_claim_) {
+    wait_for_shared_database();
+    return;
   }
   // Resume: keep the longest prefix of whole chunks that verifies.
   download_ = cache_.load_partial(manifest_.id());
@@ -319,7 +354,8 @@ void Client::handle_chunk(pb::DatabaseChunk& chunk) {
 }
 
 bool Client::finish_database(std::string bytes, bool from_cache) {
-  if (wire::sha256_bytes(bytes) != manifest_.id()) {
+  // DatabaseCache::load verified a cached database's SHA-256 already.
+  if (!from_cache && wire::sha256_bytes(bytes) != manifest_.id()) {
     cache_.remove_partial(manifest_.id());
     disconnect("downloaded database does not match its SHA-256");
     return false;
@@ -338,13 +374,36 @@ bool Client::finish_database(std::string bytes, bool from_cache) {
   } else {
     ++stats_.databases_from_cache;
   }
-  database_ = std::make_shared<const motion::Database>(std::move(*database));
+  // Verified and validated: shared from now on (an object published
+  // meanwhile by another Client wins, so that all use one).
+  use_database(registry_->publish(manifest_.id(), std::make_shared<const motion::Database>(std::move(*database))));
+  download_claim_.reset();  // after publishing: the waiters find it
+  return true;
+}
+
+void Client::use_database(DatabaseRegistry::DatabasePtr database) {
+  for (auto& [id, replica] : room_) replica.prepared.reset(), replica.prepared_previous.reset();  // for the old database
+  synthesizer_.reset();
+  database_ = std::move(database);
   database_id_ = manifest_.id();
   synthesizer_ = std::make_unique<Synthesizer>(*database_);
-  for (auto& [id, replica] : room_) replica.prepared.reset(), replica.prepared_previous.reset();  // for the old database
   stats_.database_ready = std::chrono::steady_clock::now();
   join();
-  return true;
+}
+
+void Client::wait_for_shared_database() {
+  state_ = ClientState::kDownloading;
+  database_wait_ = registry_->wait(manifest_.id(), executor_, [this, g = std::weak_ptr<char>(alive_), gen = generation_] {
+    if (g.expired() || gen != generation_ || state_ != ClientState::kDownloading) return;
+    database_wait_.reset();
+    acquire_database(false);  // published (find), or that download was abandoned (claim it)
+  });
+}
+
+void Client::drop_database_tickets() {
+  download_claim_.reset();
+  database_wait_.reset();
+  offered_.clear();
 }
 
 void Client::join() {

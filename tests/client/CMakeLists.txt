@@ -8,3 +8,5 @@ interpose_add_test(interpose_executables_test SOURCES executables_test.cpp LIBS 
 add_dependencies(interpose_executables_test interpose-server interpose-client)
 target_compile_definitions(interpose_executables_test PRIVATE INTERPOSE_SERVER_PATH="$<TARGET_FILE:interpose-server>"
                                                               INTERPOSE_CLIENT_PATH="$<TARGET_FILE:interpose-client>")
+interpose_add_test(interpose_client_shared_database_test SOURCES shared_database_test.cpp
+  LIBS interpose::client interpose::server interpose::catalog LABEL integration)

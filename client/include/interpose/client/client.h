@@ -6,6 +6,16 @@
 // re-downloading (the database is cached by then; a partial download resumes
 // from its last verified chunk).
 //
+// Database sharing: the Clients of one process share one decoded database
+// per id through a DatabaseRegistry (database_registry.h; by default the
+// process-wide one). A Client takes it from there before reading its disk
+// cache or downloading, offers the ids held there in its Hello (so the
+// server sends no bytes), publishes what it loaded or downloaded, and waits
+// for another Client's download of the same id instead of starting its own.
+// database() is then the same object in every such Client; it is const and
+// may be read from any thread. The Synthesizer stays per Client (it has
+// per-call scratch).
+//
 // Threading: a Client runs on one executor and is not thread-safe; call it
 // from the thread that runs that executor (typically between io.run_for()
 // calls, or from its own callbacks).
@@ -26,6 +36,7 @@
 
 #include "interpose/client/clock_sync.h"
 #include "interpose/client/database_cache.h"
+#include "interpose/client/database_registry.h"
 #include "interpose/client/synthesis.h"
 #include "interpose/motion/database.h"
 #include "interpose/wire/framing.h"
@@ -42,6 +53,9 @@ struct ClientOptions {
   std::string name;        // sent in Hello, for the server's logs
   std::string auth_token;
   std::filesystem::path cache_dir;  // empty: DatabaseCache::default_dir()
+  // Where decoded databases are shared with the process's other Clients.
+  // Null: DatabaseRegistry::process(). A registry of its own shares nothing.
+  std::shared_ptr<DatabaseRegistry> registry;
   std::size_t max_frame_bytes = 4 * 1024 * 1024;  // largest accepted incoming frame
   Milliseconds ping_interval{1000};          // clock-sync pings after the initial burst
   std::uint32_t initial_pings = 5;           // quick pings right after the handshake
@@ -59,6 +73,8 @@ struct ClientOptions {
   std::function<void(std::uint32_t index, std::string& data)> chunk_filter;
 };
 
+// kDownloading: downloading the database, or waiting for another Client of
+// the registry that downloads the same one.
 enum class ClientState { kIdle, kConnecting, kHandshaking, kDownloading, kJoining, kJoined, kBackoff, kStopped };
 const char* to_string(ClientState state);
 
@@ -67,7 +83,10 @@ struct ClientStats {
   std::uint64_t chunks_received = 0;
   std::uint64_t chunks_corrupted = 0;         // failed verification and were re-fetched
   std::uint64_t resumed_from_chunk = 0;       // first chunk requested in the last download
-  std::uint64_t databases_from_cache = 0;
+  std::uint64_t databases_from_cache = 0;      // read (and verified) from the disk cache
+  // Taken from the DatabaseRegistry, decoded by another Client of this
+  // process (no disk read, no download; not written to this cache_dir).
+  std::uint64_t databases_shared = 0;
   std::uint64_t updates_sent = 0;
   std::uint64_t updates_received = 0;
   std::uint64_t own_updates_corrected = 0;    // the server clamped one of ours and sent back its version
@@ -122,6 +141,8 @@ class Client {
   ClientState state() const { return state_; }
   bool joined() const { return state_ == ClientState::kJoined; }
   std::uint32_t avatar() const { return avatar_; }
+  // The database in use (null before the first): shared with the other
+  // Clients of the registry that use the same id, immutable.
   const motion::Database* database() const { return database_.get(); }
   const std::string& database_id() const { return database_id_; }
   const Synthesizer* synthesizer() const { return synthesizer_.get(); }
@@ -165,9 +186,15 @@ class Client {
   void on_read(boost::system::error_code ec, std::size_t bytes);
   void handle(pb::Envelope& envelope);
   void handle_welcome(const pb::Welcome& welcome);
+  // The manifest's database: from the registry, else the disk cache (when
+  // on_disk), else a download (or a wait for another Client's).
+  void acquire_database(bool on_disk);
+  void wait_for_shared_database();
+  void drop_database_tickets();  // the download claim, a wait, the Hello's pins
   void handle_chunk(pb::DatabaseChunk& chunk);
   void request_chunks(std::uint32_t first);
   bool finish_database(std::string bytes, bool from_cache);
+  void use_database(DatabaseRegistry::DatabasePtr database);
   void join();
   void handle_joined(const pb::Joined& joined);
   void handle_checksum(const pb::PoseChecksum& checksum);
@@ -183,6 +210,7 @@ class Client {
   boost::asio::any_io_executor executor_;
   ClientOptions options_;
   DatabaseCache cache_;
+  std::shared_ptr<DatabaseRegistry> registry_;
   boost::asio::ip::tcp::resolver resolver_;
   std::unique_ptr<boost::asio::ip::tcp::socket> socket_;
   boost::asio::steady_timer ping_timer_;
@@ -200,8 +228,13 @@ class Client {
   std::string download_;  // verified chunk prefix
   std::uint32_t next_chunk_ = 0;
   std::string database_id_;
-  std::shared_ptr<const motion::Database> database_;
-  std::unique_ptr<Synthesizer> synthesizer_;
+  DatabaseRegistry::DatabasePtr database_;  // shared (registry), immutable
+  std::unique_ptr<Synthesizer> synthesizer_;  // this Client's, over *database_
+  // The registry's databases offered in the Hello, held until the Welcome so
+  // that none expires before it is used.
+  std::vector<DatabaseRegistry::DatabasePtr> offered_;
+  DatabaseRegistry::Ticket download_claim_;  // while this Client downloads manifest_.id()
+  DatabaseRegistry::Ticket database_wait_;   // while it waits for another Client's download
 
   std::uint32_t avatar_ = 0;
   std::unordered_map<std::uint32_t, AvatarReplica> room_;
