@@ -202,15 +202,9 @@ void Client::handle(pb::Envelope& envelope) {
     case pb::Envelope::kAvatarLeft: room_.erase(envelope.avatar_left().avatar()); break;
     case pb::Envelope::kUpdate: {
       if (envelope.update().avatar() == avatar_) {
-        // The server relays our updates to the others only; one with our id
-        // is its validated version of our last update (it clamped something):
-        // adopt it, so that our own synthesis matches everyone's.
-        AvatarReplica& self = room_[avatar_];
-        if (self.has_previous) wire::carry_anchor(self.previous, envelope.mutable_update());
-        self.update.Swap(envelope.mutable_update());
-        self.prepared.reset();
-        own_update_ = self.update;
-        ++stats_.own_updates_corrected;
+        // The server's validated version of one of ours (the others get it
+        // without the sequence).
+        reconcile_own(envelope.mutable_update());
         break;
       }
       ++stats_.updates_received;
@@ -237,6 +231,7 @@ void Client::handle(pb::Envelope& envelope) {
       break;
     case pb::Envelope::kError:
       ++stats_.errors_received;
+      if (envelope.error().update_sequence() != 0) reject_own(envelope.error().update_sequence());
       spdlog::warn("event=server_error name={} code={} fatal={} message=\"{}\"", options_.name,
                    pb::ErrorCode_Name(envelope.error().code()), envelope.error().fatal(), envelope.error().message());
       errors_.push_back(envelope.error());
@@ -357,6 +352,10 @@ void Client::join() {
 void Client::handle_joined(const pb::Joined& joined) {
   avatar_ = joined.avatar();
   room_.clear();
+  // A new session: the room knows nothing of our avatar, and updates in
+  // flight on the old connection are lost.
+  pending_own_.clear();
+  confirmed_own_ = AvatarReplica{};
   if (options_.keep_replicas) {
     for (std::uint32_t id : joined.members()) room_[id].avatar = id;
     for (const pb::ParameterUpdate& u : joined.snapshot()) {
@@ -408,6 +407,7 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
     return false;
   }
   update.set_avatar(0);
+  update.set_sequence(++last_sequence_);
   if (update.start_ms() == 0) {
     const double now = clock_.synchronized() ? server_time_ms() : 0.0;
     update.set_start_ms(static_cast<std::uint64_t>(std::max(1.0, now)) + options_.start_lead_ms);
@@ -435,6 +435,8 @@ bool Client::send_update(pb::ParameterUpdate update, std::string* error, SendPla
   send(envelope);
   ++stats_.updates_sent;
   update.set_avatar(avatar_);
+  pending_own_.push_back(update);
+  update.clear_sequence();  // replicas hold what the room holds
   replace_update(self, &update);
   own_update_ = self.update;  // resolved (sticky anchor carried), what a resumed session continues from
   return true;
@@ -482,6 +484,58 @@ void Client::replace_update(AvatarReplica& replica, pb::ParameterUpdate* update)
   }
   replica.update.Swap(update);
   replica.has_update = true;
+}
+
+void Client::reconcile_own(pb::ParameterUpdate* echo) {
+  const std::uint32_t sequence = echo->sequence();
+  // Updates before it that came back with an Error were withdrawn already;
+  // any left without one were not relayed either.
+  bool withdrawn = false;
+  while (!pending_own_.empty() && pending_own_.front().sequence() < sequence) {
+    pending_own_.pop_front();
+    withdrawn = true;
+  }
+  if (pending_own_.empty() || pending_own_.front().sequence() != sequence) {
+    if (withdrawn) rebuild_own();
+    return;  // not one of this session's (it cannot happen with a conforming server)
+  }
+  pb::ParameterUpdate sent = std::move(pending_own_.front());
+  pending_own_.pop_front();
+  sent.clear_sequence();
+  echo->clear_sequence();
+  const bool corrected = sent.SerializeAsString() != echo->SerializeAsString();
+  replace_update(confirmed_own_, echo);
+  if (corrected) ++stats_.own_updates_corrected;
+  if (corrected || withdrawn) rebuild_own();
+}
+
+void Client::reject_own(std::uint32_t sequence) {
+  const auto it = std::find_if(pending_own_.begin(), pending_own_.end(),
+                               [&](const pb::ParameterUpdate& u) { return u.sequence() == sequence; });
+  if (it == pending_own_.end()) return;
+  pending_own_.erase(it);
+  ++stats_.own_updates_rejected;
+  rebuild_own();
+}
+
+void Client::rebuild_own() {
+  AvatarReplica& self = room_[avatar_];
+  self.avatar = avatar_;
+  self.has_update = confirmed_own_.has_update;
+  self.update = confirmed_own_.update;
+  self.has_previous = confirmed_own_.has_previous;
+  self.previous = confirmed_own_.previous;
+  self.prepared.reset();
+  self.prepared_previous.reset();
+  for (const pb::ParameterUpdate& sent : pending_own_) {
+    pb::ParameterUpdate copy = sent;
+    copy.clear_sequence();
+    replace_update(self, &copy);
+  }
+  if (self.has_update)
+    own_update_ = self.update;
+  else
+    own_update_.reset();
 }
 
 const PreparedMotion* Client::prepared(const AvatarReplica& replica, bool previous, std::string* error) const {

@@ -161,7 +161,8 @@ void Session::handle(pb::Envelope& envelope) {
     }
     case pb::Envelope::kUpdate:
       if (phase_ != Phase::kJoined) {
-        send_error(pb::ERROR_UNEXPECTED_MESSAGE, "join a room before sending parameter updates");
+        send_error(pb::ERROR_UNEXPECTED_MESSAGE, "join a room before sending parameter updates",
+                   envelope.update().sequence());
         break;
       }
       handle_update(*envelope.mutable_update());
@@ -258,14 +259,15 @@ void Session::handle_update(pb::ParameterUpdate& update) {
     spdlog::warn("event=parameter_warning peer={} avatar={} warning=\"{}\"", peer_, avatar_, warning.message);
   }
   if (!result.ok()) {
-    send_error(pb::ERROR_INVALID_PARAMETER, "update rejected: " + result.error);
+    send_error(pb::ERROR_INVALID_PARAMETER, "update rejected: " + result.error, update.sequence());
     return;
   }
-  if (result.modified()) {  // the sender adopts what everyone else plays (it carries its own avatar id)
-    pb::Envelope echo;
-    *echo.mutable_update() = update;
-    send(echo);
-  }
+  // The sender reconciles its prediction with what everyone else plays (the
+  // echo carries its own avatar id and its sequence); the room gets no sequence.
+  pb::Envelope echo;
+  *echo.mutable_update() = update;
+  send(echo);
+  update.clear_sequence();
   state_->relay_update(this, update);
 }
 
@@ -275,13 +277,14 @@ void Session::send(const pb::Envelope& envelope) {
   enqueue(std::make_shared<const std::string>(wire::encode_frame(envelope)), false);
 }
 
-void Session::send_error(pb::ErrorCode code, const std::string& message) {
+void Session::send_error(pb::ErrorCode code, const std::string& message, std::uint32_t update_sequence) {
   state_->counters().protocol_errors.fetch_add(1, std::memory_order_relaxed);
   spdlog::warn("event=protocol_error peer={} avatar={} code={} fatal=false reason=\"{}\"", peer_, avatar_,
                pb::ErrorCode_Name(code), message);
   pb::Envelope envelope;
   envelope.mutable_error()->set_code(code);
   envelope.mutable_error()->set_message(message);
+  envelope.mutable_error()->set_update_sequence(update_sequence);
   send(envelope);
 }
 

@@ -55,7 +55,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool take_token();
 
   void send(const pb::Envelope& envelope);
-  void send_error(pb::ErrorCode code, const std::string& message);
+  // update_sequence: of the ParameterUpdate the error rejects (0: none).
+  void send_error(pb::ErrorCode code, const std::string& message, std::uint32_t update_sequence = 0);
   void fatal(pb::ErrorCode code, const std::string& reason);
   void enqueue(std::shared_ptr<const std::string> frame, bool force);
   void do_write();

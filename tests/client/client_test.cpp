@@ -212,6 +212,57 @@ TEST_F(Room, AClampedUpdateIsAdoptedByItsSender) {
   EXPECT_EQ(a_->stats().warnings_received, 1u);
 }
 
+// Client prediction, server reconciliation: a second update goes out before
+// the server has answered the first, which it clamps. The sender's avatar
+// must still play what the room plays: the clamped first motion until the
+// second starts, then the second (continued from the clamped first).
+TEST_F(Room, UpdatesInFlightEndAsTheRoomPlaysThemWhenTheFirstIsClamped) {
+  const auto now = static_cast<std::uint64_t>(a_->server_time_ms());
+  pb::ParameterUpdate first = reach(-5.0f, 1.2f, 0.4f);  // x far outside the reach grid
+  first.set_start_ms(now + 100);
+  pb::ParameterUpdate second = wave(27.5f);
+  second.set_start_ms(now + 400);
+  send(*a_, first);
+  send(*a_, second);  // no I/O in between: both are in flight
+  EXPECT_EQ(a_->own_updates_in_flight(), 2u);
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 2 && a_->own_updates_in_flight() == 0; }));
+  EXPECT_EQ(a_->stats().own_updates_corrected, 1u);
+  EXPECT_EQ(a_->stats().own_updates_rejected, 0u);
+  const client::AvatarReplica& mine = a_->room().at(a_->avatar());
+  const client::AvatarReplica& seen = b_->room().at(a_->avatar());
+  ASSERT_TRUE(mine.has_previous && seen.has_previous);
+  EXPECT_EQ(mine.previous.reach_pose().x_mm(), seen.previous.reach_pose().x_mm());
+  EXPECT_EQ(mine.update.SerializeAsString(), seen.update.SerializeAsString());
+  for (const double t : {150.0, 399.0, 400.0, 1234.5, 5000.0})
+    EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), static_cast<double>(now) + t)) << "t = now + " << t;
+}
+
+// A refused update is withdrawn from the sender's avatar: the room never saw it.
+TEST_F(Room, ARejectedUpdateIsWithdrawnByItsSender) {
+  const auto now = static_cast<std::uint64_t>(a_->server_time_ms());
+  pb::ParameterUpdate first = reach(-0.3f, 1.2f, 0.4f);
+  first.set_start_ms(now + 100);
+  send(*a_, first);
+  pb::ParameterUpdate refused;
+  const float values[1] = {0.0f};
+  std::string error;
+  *refused.mutable_generic() = *wire::make_generic(99, values, &error);  // no such grid
+  refused.set_start_ms(now + 300);
+  ASSERT_TRUE(a_->send_update(refused, &error, client::SendPlacement::kAsGiven)) << error;
+  ASSERT_TRUE(run_until(io_, [&] { return a_->own_updates_in_flight() == 0 && b_->stats().updates_received == 1; }));
+  EXPECT_EQ(a_->stats().own_updates_rejected, 1u);
+  ASSERT_FALSE(a_->errors().empty());
+  EXPECT_EQ(a_->errors().back().code(), pb::ERROR_INVALID_PARAMETER);
+  EXPECT_NE(a_->errors().back().update_sequence(), 0u);
+  EXPECT_TRUE(a_->room().at(a_->avatar()).update.has_reach_pose());
+  for (const double t : {150.0, 300.0, 2000.0})
+    EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), static_cast<double>(now) + t)) << "t = now + " << t;
+  // The room carries on with the next one.
+  send(*a_, wave(10.0f));
+  ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received == 2 && a_->own_updates_in_flight() == 0; }));
+  EXPECT_TRUE(same_pose(*a_, *b_, a_->avatar(), a_->server_time_ms() + 500.0));
+}
+
 TEST_F(Room, AClientWithoutReplicasSeesEveryUpdateButKeepsOnlyItsOwn) {
   auto options = client_options(server_->port(), dir_.path(), "counter");
   options.keep_replicas = false;

@@ -201,7 +201,7 @@ TEST_F(Limits, SpoofedAvatarIdIsOverwritten) {
 TEST_F(Limits, FloodBeyondTheRateLimitCloses) {
   auto config = test_config();
   config.rate_limit_per_s = 50;
-  config.rate_burst = 20;
+  config.rate_burst = 30;  // the others' join and 20 updates stay within it
   start(config);
   RawClient offender(server_->port());
   offender.enter(id());
@@ -242,6 +242,16 @@ TEST_P(SlowConsumer, ClientThatStopsReadingIsClosedAndOthersGetEverything) {
       }
     }
   });
+  // The sender reads its own updates' echoes as a client must (one that
+  // never reads is a slow consumer, however much it sends).
+  std::atomic<int> echoed{0};
+  std::thread sender_reader([&] {
+    while (echoed < kMessages) {
+      auto e = sender_->receive();
+      if (!e) return;
+      if (e->has_update()) ++echoed;
+    }
+  });
   std::string batch;
   for (int i = 0; i < kMessages; ++i) {
     batch += wire::encode_frame(reach_update(-0.3f, 0.9f + 0.00005f * static_cast<float>(i), 0.4f));
@@ -256,7 +266,9 @@ TEST_P(SlowConsumer, ClientThatStopsReadingIsClosedAndOthersGetEverything) {
     }
   }
   observer_thread.join();
+  sender_reader.join();
   EXPECT_EQ(received.load(), kMessages) << "the observer lost messages";
+  EXPECT_EQ(echoed.load(), kMessages) << "the sender lost echoes";
   EXPECT_TRUE(saw_left.load()) << "the stalled client was not closed";
   EXPECT_EQ(server_->server().stats().slow_consumers, 1u);
   EXPECT_TRUE(staller.wait_closed());

@@ -94,7 +94,9 @@ TEST(Server, ParametersAreRelayedToEveryOtherMemberWithServerIdAndTime) {
   c.enter(id);
   EXPECT_NE(a.avatar(), b.avatar());
   EXPECT_NE(b.avatar(), c.avatar());
-  a.send(reach_update(-0.3f, 1.2f, 0.4f));
+  pb::Envelope update = reach_update(-0.3f, 1.2f, 0.4f);
+  update.mutable_update()->set_sequence(7);
+  a.send(update);
   for (RawClient* r : {&b, &c}) {
     auto e = r->receive_body(pb::Envelope::kUpdate);
     ASSERT_TRUE(e);
@@ -104,15 +106,24 @@ TEST(Server, ParametersAreRelayedToEveryOtherMemberWithServerIdAndTime) {
     EXPECT_EQ(e->update().reach_pose().x_mm(), -300);
     EXPECT_EQ(e->update().reach_pose().y_mm(), 1200);
     EXPECT_EQ(e->update().reach_pose().z_mm(), 400);
+    EXPECT_EQ(e->update().sequence(), 0u) << "the sender's sequence costs the room no bytes";
   }
-  // The sender gets no echo: the next thing it sees is the answer to a ping.
+  // The sender gets the validated version back with its sequence (and the
+  // server's id and time), to reconcile its prediction.
+  auto echo = a.receive_body(pb::Envelope::kUpdate);
+  ASSERT_TRUE(echo);
+  EXPECT_EQ(echo->update().sequence(), 7u);
+  EXPECT_EQ(echo->update().avatar(), a.avatar());
+  EXPECT_EQ(echo->update().reach_pose().x_mm(), -300);
+  EXPECT_GT(echo->update().start_ms(), 0u);
+  // Exactly once: the next thing it sees is the answer to a ping.
   pb::Envelope ping;
   ping.mutable_ping()->set_client_time_us(42);
   a.send(ping);
   for (;;) {
     auto next = a.receive();
     ASSERT_TRUE(next);
-    ASSERT_FALSE(next->has_update()) << "the sender got its own update back";
+    ASSERT_FALSE(next->has_update()) << "the sender got its own update back twice";
     if (next->has_pong()) {
       EXPECT_EQ(next->pong().client_time_us(), 42u);
       break;

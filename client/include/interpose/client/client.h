@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <unordered_map>
@@ -70,7 +71,8 @@ struct ClientStats {
   std::uint64_t databases_from_cache = 0;
   std::uint64_t updates_sent = 0;
   std::uint64_t updates_received = 0;
-  std::uint64_t own_updates_corrected = 0;    // the server clamped one of ours and sent back its version
+  std::uint64_t own_updates_corrected = 0;    // the server clamped one of ours: its version replaced our prediction
+  std::uint64_t own_updates_rejected = 0;     // the server refused one of ours: the room never played it
   std::uint64_t bytes_sent = 0;
   std::uint64_t bytes_received = 0;
   std::uint64_t errors_received = 0;
@@ -134,7 +136,10 @@ class Client {
   // render the same phase. With SendPlacement::kContinue the anchor is computed
   // so that the motion continues from the avatar's pose at the start
   // (Synthesizer::continuation_anchor). The update becomes this avatar's
-  // replica state.
+  // replica state at once (a prediction); the server's validated version,
+  // returned with the update's sequence, replaces it if it differs, and a
+  // rejected update is withdrawn, so the avatar plays what the room plays
+  // even when several updates are in flight.
   bool send_update(pb::ParameterUpdate update, std::string* error, SendPlacement placement = SendPlacement::kContinue);
   // Sends the digest of this client's synthesis of `avatar` at time_ms.
   bool send_checksum(std::uint32_t avatar, std::uint64_t time_ms, std::string* error);
@@ -151,6 +156,8 @@ class Client {
                                std::string* detail = nullptr) const;
 
   const ClientStats& stats() const { return stats_; }
+  // Own updates sent and not yet returned (validated) or refused by the server.
+  std::size_t own_updates_in_flight() const { return pending_own_.size(); }
   const std::vector<pb::Error>& errors() const { return errors_; }
   const std::vector<pb::Warning>& warnings() const { return warnings_; }
   const std::string& last_disconnect_reason() const { return last_disconnect_reason_; }
@@ -172,6 +179,11 @@ class Client {
   void handle_joined(const pb::Joined& joined);
   void handle_checksum(const pb::PoseChecksum& checksum);
   void replace_update(AvatarReplica& replica, pb::ParameterUpdate* update);  // swaps *update in
+  // Server reconciliation of our own avatar: `echo` is the validated version
+  // of the pending update with its sequence; reject_own withdraws one.
+  void reconcile_own(pb::ParameterUpdate* echo);
+  void reject_own(std::uint32_t sequence);
+  void rebuild_own();  // our replica = confirmed timeline + pending updates on top
   const PreparedMotion* prepared(const AvatarReplica& replica, bool previous, std::string* error) const;
   void send(const pb::Envelope& envelope);
   void do_write();
@@ -206,6 +218,11 @@ class Client {
   std::uint32_t avatar_ = 0;
   std::unordered_map<std::uint32_t, AvatarReplica> room_;
   std::optional<pb::ParameterUpdate> own_update_;  // re-sent after a reconnect
+  // Own updates: sent, not yet returned by the server (as sent, with their
+  // sequence), and the timeline the room has from those it returned.
+  std::uint32_t last_sequence_ = 0;
+  std::deque<pb::ParameterUpdate> pending_own_;
+  AvatarReplica confirmed_own_;
   ClockSync clock_;
   std::uint32_t pings_sent_ = 0;
   const std::chrono::steady_clock::time_point epoch_;

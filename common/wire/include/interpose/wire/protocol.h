@@ -11,7 +11,9 @@ namespace interpose::wire {
 
 // Sent in Hello and Welcome; a server closes a client whose version differs.
 // 2: Anchor on every update (walk heading moved there), Helix in 3-D.
-inline constexpr std::uint32_t kProtocolVersion = 2;
+// 3: every accepted update returns to its sender with its sequence; an
+//    Error names the sequence of the update it rejects.
+inline constexpr std::uint32_t kProtocolVersion = 3;
 
 // Name of the database grid that ReachPose / ReachMotion targets address: a
 // 3-dimensional grid over a site's position (x, y, z in metres).
