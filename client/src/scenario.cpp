@@ -1,6 +1,7 @@
 #include "interpose/client/scenario.h"
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "interpose/wire/quantize.h"
@@ -20,7 +21,14 @@ bool Scenario::Valid(std::string_view name) {
   return false;
 }
 
-const char* Scenario::Names() { return "reach | reach-motion | walk | write | helix | generic | mixed"; }
+const char* Scenario::Names() {
+  static const std::string names = [] {
+    std::string out;
+    for (std::string_view kind : kKinds) out.append(kind).append(" | ");
+    return out + "mixed";
+  }();
+  return names.c_str();
+}
 
 pb::ParameterUpdate Scenario::next(const motion::Database& database) {
   const std::string_view kind = name_ == "mixed" ? kKinds[step_ % kKinds.size()] : std::string_view(name_);

@@ -329,6 +329,21 @@ TEST(AvatarSynthesis, EveryScenarioKindSynthesizes) {
   }
 }
 
+TEST(AvatarSynthesis, ScenarioNamesListExactlyTheValidScenarios) {
+  const std::string names = client::Scenario::Names();
+  std::vector<std::string> listed;
+  for (std::size_t at = 0; at <= names.size();) {
+    const std::size_t bar = std::min(names.find(" | ", at), names.size());
+    listed.push_back(names.substr(at, bar - at));
+    at = bar + 3;
+  }
+  ASSERT_EQ(listed.size(), 7u) << names;
+  EXPECT_EQ(listed.back(), "mixed");
+  for (const std::string& name : listed) EXPECT_TRUE(client::Scenario::Valid(name)) << name;
+  EXPECT_FALSE(client::Scenario::Valid("mixed | walk"));
+  EXPECT_FALSE(client::Scenario::Valid(""));
+}
+
 // Wire size of each kind as relayed (server-assigned avatar id up to 16383, a
 // start time an hour into the server's life), framing and envelope included.
 std::size_t relayed_bytes(pb::ParameterUpdate update) {
