@@ -20,10 +20,16 @@
 //   receiver_cpu_us  reader threads' CPU per delivered write (epoll_wait,
 //                    recv, the ACK the read sends back)
 //   frames_per_wake  frames delivered per epoll_wait that returned events
+//
+// Unpinned, the kernel mostly runs the reader on the writer's CPU (a socket's
+// data-ready wake-up is a "sync" wake-up, which pulls the wakee to the
+// waker's CPU), so the two sides take turns on one core; the pinned variants
+// (writer on one CPU, readers on another) show what overlapping them gives.
 #include <benchmark/benchmark.h>
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <pthread.h>
@@ -106,6 +112,47 @@ std::string ensure_fd_limit(std::size_t needed) {
   return {};
 }
 
+// The first `count` CPUs the process may run on, empty when it has fewer.
+std::vector<int> allowed_cpus(int count) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE && static_cast<int>(cpus.size()) < count; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  if (static_cast<int>(cpus.size()) < count) cpus.clear();
+  return cpus;
+}
+
+// Pins a thread to one CPU. Returns an error text, empty on success.
+std::string pin(pthread_t thread, int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (const int e = ::pthread_setaffinity_np(thread, sizeof set, &set); e != 0)
+    return std::string("pthread_setaffinity_np: ") + std::strerror(e);
+  return {};
+}
+
+// Pins the calling thread to one CPU for its lifetime, then restores its mask.
+class ScopedPin {
+ public:
+  // Returns an error text, empty on success.
+  std::string pin_to(int cpu) {
+    if (::pthread_getaffinity_np(::pthread_self(), sizeof saved_, &saved_) != 0) return "pthread_getaffinity_np";
+    auto e = pin(::pthread_self(), cpu);
+    restore_ = e.empty();
+    return e;
+  }
+  ~ScopedPin() {
+    if (restore_) ::pthread_setaffinity_np(::pthread_self(), sizeof saved_, &saved_);
+  }
+
+ private:
+  cpu_set_t saved_{};
+  bool restore_ = false;
+};
+
 std::string configure(int fd) {
   const int one = 1;
   const linger no_linger{1, 0};
@@ -174,8 +221,9 @@ std::string write_all(std::span<const Fd> fds, const char* data, std::size_t byt
 // must. The writer announces bytes with expect() and waits for them in wait().
 class Readers {
  public:
-  // Returns an error text, empty on success. `receivers` outlive this object.
-  std::string start(std::span<const Fd> receivers, int threads, bool edge) {
+  // Returns an error text, empty on success. `receivers` outlive this object;
+  // cpu >= 0 pins every reader thread to that CPU.
+  std::string start(std::span<const Fd> receivers, int threads, bool edge, int cpu) {
     for (int t = 0; t < threads; ++t) {
       auto reader = std::make_unique<Reader>();
       reader->epoll = Fd(::epoll_create1(EPOLL_CLOEXEC));
@@ -197,6 +245,8 @@ class Readers {
       Reader* r = reader.get();
       r->thread = std::thread([this, r, edge] { run(*r, edge); });
       if (::pthread_getcpuclockid(r->thread.native_handle(), &r->cpu_clock) != 0) return "pthread_getcpuclockid";
+      if (cpu >= 0)
+        if (auto e = pin(r->thread.native_handle(), cpu); !e.empty()) return e;
     }
     return {};
   }
@@ -304,13 +354,21 @@ class Readers {
 };
 
 // One iteration: write `frames` frames in one sendmsg to each of N sockets and
-// wait until the readers have received them all.
-void run_fan_out(benchmark::State& state, std::size_t n, int reader_threads, bool edge, std::size_t frames) {
+// wait until the readers have received them all. `pinned`: the writer on the
+// first allowed CPU, the readers on the second.
+void run_fan_out(benchmark::State& state, std::size_t n, int reader_threads, bool edge, std::size_t frames,
+                 bool pinned = false) {
   if (frames < 1 || frames > kMaxBatch) return state.SkipWithError("frames per write must be in [1, 64]");
+  const std::vector<int> cpus = pinned ? allowed_cpus(2) : std::vector<int>{};
+  if (pinned && cpus.empty()) return state.SkipWithError("pinned variant needs 2 allowed CPUs");
+  ScopedPin writer_pin;
+  if (pinned)
+    if (auto e = writer_pin.pin_to(cpus[0]); !e.empty()) return state.SkipWithError(e.c_str());
   Pairs pairs;
   if (auto e = pairs.open(n); !e.empty()) return state.SkipWithError(e.c_str());
   Readers readers;
-  if (auto e = readers.start(pairs.receivers, reader_threads, edge); !e.empty()) return state.SkipWithError(e.c_str());
+  if (auto e = readers.start(pairs.receivers, reader_threads, edge, pinned ? cpus[1] : -1); !e.empty())
+    return state.SkipWithError(e.c_str());
   char frame[kFrameBytes * kMaxBatch];
   std::memset(frame, 0x5a, sizeof frame);
   const std::size_t bytes = kFrameBytes * frames;
@@ -344,21 +402,25 @@ void run_fan_out(benchmark::State& state, std::size_t n, int reader_threads, boo
   state.SetItemsProcessed(static_cast<std::int64_t>(delivered));
 }
 
-// Args: members N, reader threads, edge-triggered (0/1).
+// Args: members N, reader threads, edge-triggered (0/1), pinned (0/1).
 void BM_FanOutOneFrame(benchmark::State& state) {
-  run_fan_out(state, static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) != 0, 1);
+  run_fan_out(state, static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) != 0, 1,
+              state.range(3) != 0);
 }
 BENCHMARK(BM_FanOutOneFrame)
-    ->ArgNames({"members", "readers", "edge"})
-    ->Args({1, 1, 0})
-    ->Args({10, 1, 0})
-    ->Args({100, 1, 0})
-    ->Args({1000, 1, 0})
-    ->Args({10, 2, 0})
-    ->Args({100, 2, 0})
-    ->Args({1000, 2, 0})
-    ->Args({1000, 1, 1})
-    ->Args({1000, 2, 1})
+    ->ArgNames({"members", "readers", "edge", "pinned"})
+    ->Args({1, 1, 0, 0})
+    ->Args({10, 1, 0, 0})
+    ->Args({100, 1, 0, 0})
+    ->Args({1000, 1, 0, 0})
+    ->Args({10, 2, 0, 0})
+    ->Args({100, 2, 0, 0})
+    ->Args({1000, 2, 0, 0})
+    ->Args({1000, 1, 1, 0})
+    ->Args({1000, 2, 1, 0})
+    ->Args({1, 1, 0, 1})
+    ->Args({1000, 1, 0, 1})
+    ->Args({1000, 1, 1, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
