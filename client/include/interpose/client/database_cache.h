@@ -6,6 +6,16 @@
 // Everything read back is verified again (load() re-hashes, the client
 // re-checks partial chunks against the manifest), so a damaged cache costs a
 // download, never a wrong database.
+//
+// A Client looks in its DatabaseRegistry (database_registry.h: databases
+// already decoded by the process's Clients) before this cache, so a process
+// of many Clients reads, hashes and parses a cached database once.
+//
+// Thread safety: the methods are const and touch only files. Clients of one
+// registry that share a dir append to an id's .part file only while holding
+// the registry's download claim for it, so two of them never interleave
+// chunks; complete files are written by rename. Separate processes sharing
+// a dir are not coordinated.
 
 #include <filesystem>
 #include <optional>
