@@ -21,10 +21,11 @@
 //                    recv, the ACK the read sends back)
 //   frames_per_wake  frames delivered per epoll_wait that returned events
 //
-// Unpinned, the kernel mostly runs the reader on the writer's CPU (a socket's
-// data-ready wake-up is a "sync" wake-up, which pulls the wakee to the
-// waker's CPU), so the two sides take turns on one core; the pinned variants
-// (writer on one CPU, readers on another) show what overlapping them gives.
+// Unpinned, when the other core is busy the kernel was seen (ps -L psr) to run
+// the reader on the writer's CPU, so the two sides take turns on one core (a
+// socket's data-ready wake-up is a "sync" wake-up, which favours the waker's
+// CPU); the pinned variants (writer on one CPU, readers on another) show what
+// overlapping them gives.
 #include <benchmark/benchmark.h>
 
 #include <arpa/inet.h>
