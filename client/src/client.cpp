@@ -51,6 +51,11 @@ Client::~Client() {
   resolver_.cancel();
 }
 
+void Client::set_state(ClientState state) {
+  state_ = state;
+  if (on_state_change) on_state_change(state);
+}
+
 std::int64_t Client::local_us() const {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - epoch_).count();
 }
@@ -61,7 +66,7 @@ void Client::start() {
 }
 
 void Client::stop() {
-  state_ = ClientState::kStopped;
+  set_state(ClientState::kStopped);
   ++generation_;
   error_code ec;
   if (socket_) socket_->close(ec);
@@ -72,7 +77,7 @@ void Client::stop() {
 
 void Client::connect() {
   ++generation_;
-  state_ = ClientState::kConnecting;
+  set_state(ClientState::kConnecting);
   stats_.connect_started = std::chrono::steady_clock::now();
   ++stats_.connects;
   decoder_ = std::make_unique<wire::FrameDecoder>(options_.max_frame_bytes);
@@ -97,7 +102,7 @@ void Client::on_connected(error_code ec) {
   if (ec) return disconnect("connect: " + ec.message());
   error_code ignored;
   socket_->set_option(asio::ip::tcp::no_delay(true), ignored);
-  state_ = ClientState::kHandshaking;
+  set_state(ClientState::kHandshaking);
   pb::Envelope hello;
   pb::Hello* h = hello.mutable_hello();
   h->set_protocol_version(wire::kProtocolVersion);
@@ -187,10 +192,10 @@ void Client::disconnect(const std::string& reason) {
   avatar_ = 0;
   drop_database_tickets();  // another Client may download meanwhile
   if (!options_.reconnect) {
-    state_ = ClientState::kStopped;
+    set_state(ClientState::kStopped);
     return;
   }
-  state_ = ClientState::kBackoff;
+  set_state(ClientState::kBackoff);
   reconnect_timer_.expires_after(backoff_);
   backoff_ = std::min(backoff_ * 2, options_.reconnect_max);
   reconnect_timer_.async_wait([this, g = std::weak_ptr<char>(alive_), gen = generation_](error_code wait_ec) {
@@ -311,7 +316,7 @@ void Client::acquire_database(bool on_disk) {
   } else {
     cache_.remove_partial(manifest_.id());
   }
-  state_ = ClientState::kDownloading;
+  set_state(ClientState::kDownloading);
   stats_.resumed_from_chunk = verified;
   if (verified == manifest_.chunk_count()) {
     finish_database(std::move(download_), false);
@@ -387,7 +392,7 @@ void Client::use_database(DatabaseRegistry::DatabasePtr database) {
 }
 
 void Client::wait_for_shared_database() {
-  state_ = ClientState::kDownloading;
+  set_state(ClientState::kDownloading);
   database_wait_ = registry_->wait(manifest_.id(), executor_, [this, g = std::weak_ptr<char>(alive_), gen = generation_] {
     if (g.expired() || gen != generation_ || state_ != ClientState::kDownloading) return;
     database_wait_.reset();
@@ -402,7 +407,7 @@ void Client::drop_database_tickets() {
 }
 
 void Client::join() {
-  state_ = ClientState::kJoining;
+  set_state(ClientState::kJoining);
   pb::Envelope join;
   join.mutable_join()->set_room(options_.room);
   send(join);
@@ -430,7 +435,7 @@ void Client::handle_joined(const pb::Joined& joined) {
     pb::ParameterUpdate copy = *own_update_;
     replace_update(self, &copy);
   }
-  state_ = ClientState::kJoined;
+  state_ = ClientState::kJoined;  // observers hear of it once the resume below went out
   stats_.joined = std::chrono::steady_clock::now();
   backoff_ = options_.reconnect_min;
   if (own_update_) {  // resume after a reconnect: the room learns our state again
@@ -439,6 +444,7 @@ void Client::handle_joined(const pb::Joined& joined) {
     std::string error;
     send_update(std::move(again), &error);
   }
+  if (on_state_change) on_state_change(state_);
 }
 
 void Client::handle_checksum(const pb::PoseChecksum& checksum) {

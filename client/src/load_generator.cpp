@@ -40,7 +40,7 @@ std::size_t frame_size(const pb::ParameterUpdate& update) {
 
 struct Bot {
   std::unique_ptr<Client> client;
-  std::unique_ptr<boost::asio::steady_timer> timer, check;
+  std::unique_ptr<boost::asio::steady_timer> timer;
   std::size_t thread = 0;
   std::atomic<std::uint32_t> avatar{0};
   std::atomic<bool> pose_done{false};
@@ -161,37 +161,25 @@ LoadReport run_load(const LoadOptions& options) {
     return update;
   };
 
-  // Runs on the bot's thread until its first pose (own avatar from a local
-  // update: what a new client shows at once) or until it stopped.
-  std::function<void(std::uint32_t)> check = [&](std::uint32_t i) {
-    Bot& bot = bots[i];
-    bot.check->expires_after(std::chrono::milliseconds(1));
-    bot.check->async_wait([&, i](boost::system::error_code ec) {
-      if (ec) return;
-      Bot& b = bots[i];
-      if (b.client->state() == ClientState::kStopped) {
-        b.stopped.store(true);
-        return;
-      }
-      if (b.client->joined() && b.client->synthesizer()) {
-        const motion::Database& db = *b.client->database();
-        motion::Pose pose(db.skeleton().segment_count());
-        pb::ParameterUpdate update = make_update(b);
-        update.set_start_ms(1);
-        if (std::string why = kind_error(options.kind, db); !why.empty()) {
-          ++totals[b.thread].synthesis_failures;
-          if (totals[b.thread].kind_error.empty()) totals[b.thread].kind_error = std::move(why);
-        } else if (b.client->synthesizer()->synthesize(update, 1.0, pose.view())) {
-          b.first_pose_ms = ms_since(b.started, Clock::now());
-        } else {
-          ++totals[b.thread].synthesis_failures;
-        }
-        b.avatar.store(b.client->avatar());
-        b.pose_done.store(true, std::memory_order_release);
-        return;
-      }
-      check(i);
-    });
+  // On the bot's thread, when it has joined: its first pose (own avatar from
+  // a local update: what a new client shows at once).
+  auto first_pose = [&](std::uint32_t i) {
+    Bot& b = bots[i];
+    if (b.pose_done.load(std::memory_order_relaxed) || !b.client->synthesizer()) return;
+    const motion::Database& db = *b.client->database();
+    motion::Pose pose(db.skeleton().segment_count());
+    pb::ParameterUpdate update = make_update(b);
+    update.set_start_ms(1);
+    if (std::string why = kind_error(options.kind, db); !why.empty()) {
+      ++totals[b.thread].synthesis_failures;
+      if (totals[b.thread].kind_error.empty()) totals[b.thread].kind_error = std::move(why);
+    } else if (b.client->synthesizer()->synthesize(update, 1.0, pose.view())) {
+      b.first_pose_ms = ms_since(b.started, Clock::now());
+    } else {
+      ++totals[b.thread].synthesis_failures;
+    }
+    b.avatar.store(b.client->avatar());
+    b.pose_done.store(true, std::memory_order_release);
   };
 
   auto start_bot = [&](std::uint32_t i) {
@@ -210,7 +198,10 @@ LoadReport run_load(const LoadOptions& options) {
     asio::io_context& io = *ios[bot.thread];
     bot.client = std::make_unique<Client>(io.get_executor(), co);
     bot.timer = std::make_unique<asio::steady_timer>(io);
-    bot.check = std::make_unique<asio::steady_timer>(io);
+    bot.client->on_state_change = [&, i](ClientState state) {
+      if (state == ClientState::kJoined) first_pose(i);
+      if (state == ClientState::kStopped) bots[i].stopped.store(true);
+    };
     ThreadTotals& mine = totals[bot.thread];
     bot.client->on_update = [&, i](const pb::ParameterUpdate& update) {
       const auto now = Clock::now();
@@ -235,7 +226,6 @@ LoadReport run_load(const LoadOptions& options) {
     asio::post(io, [&, i] {
       bots[i].started = Clock::now();
       bots[i].client->start();
-      check(i);
     });
   };
 
@@ -342,10 +332,7 @@ LoadReport run_load(const LoadOptions& options) {
 
   // Stop everything, then read the totals (no thread runs any more).
   for (std::uint32_t i = 0; i < n; ++i)
-    asio::post(*ios[bots[i].thread], [&, i] {
-      bots[i].timer->cancel();
-      bots[i].check->cancel();
-    });
+    asio::post(*ios[bots[i].thread], [&, i] { bots[i].timer->cancel(); });
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   for (auto& io : ios) io->stop();
   for (auto& w : workers) w.join();

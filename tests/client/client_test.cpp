@@ -76,6 +76,24 @@ TEST(Client, ColdStartDownloadsTheDatabaseOnceIntoTheXdgCache) {
   unsetenv("XDG_CACHE_HOME");
 }
 
+TEST(Client, StateChangesAreReportedInOrder) {
+  TestServer server;
+  TempDir dir;
+  boost::asio::io_context io;
+  client::Client c(io.get_executor(), client_options(server.port(), dir.path()));
+  std::vector<client::ClientState> seen;
+  c.on_state_change = [&](client::ClientState s) {
+    EXPECT_EQ(s, c.state());  // reported after the change
+    seen.push_back(s);
+  };
+  c.start();
+  ASSERT_TRUE(run_until(io, [&] { return !seen.empty() && seen.back() == client::ClientState::kJoined; }));
+  using S = client::ClientState;
+  EXPECT_EQ(seen, (std::vector<S>{S::kConnecting, S::kHandshaking, S::kDownloading, S::kJoining, S::kJoined}));
+  c.stop();
+  EXPECT_EQ(seen.back(), S::kStopped);
+}
+
 TEST(Client, WarmCacheReceivesNoDatabaseBytes) {
   TestServer server;
   TempDir dir;

@@ -185,8 +185,13 @@ class Client {
 
   // Called for every update received from another avatar.
   std::function<void(const pb::ParameterUpdate&)> on_update;
+  // Called on the client's executor after every change of state() (kJoined:
+  // the room's snapshot is in and the client can send; kStopped: it will not
+  // reconnect). It must not destroy the client.
+  std::function<void(ClientState)> on_state_change;
 
  private:
+  void set_state(ClientState state);  // and tells on_state_change
   void connect();
   void on_connected(boost::system::error_code ec);
   void do_read();
@@ -231,7 +236,9 @@ class Client {
   ClientState state_ = ClientState::kIdle;
   Milliseconds backoff_;
 
-  std::array<char, 64 * 1024> read_buffer_{};
+  // 16 KiB like the server's: a read holds hundreds of relayed updates, and a
+  // load generator keeps one per connection (64 KiB was half of 1000 bots' RSS).
+  std::array<char, 16 * 1024> read_buffer_{};
   std::unique_ptr<wire::FrameDecoder> decoder_;
   std::string pending_write_, in_flight_write_;
   bool writing_ = false;
