@@ -11,7 +11,7 @@
 namespace interpose::server {
 
 Server::Server(boost::asio::io_context& io, ServerConfig config, std::shared_ptr<const DistributedDatabase> database)
-    : io_(io), stats_timer_(io), state_(std::make_shared<SharedState>(std::move(config), std::move(database))) {}
+    : io_(io), stats_timer_(io), state_(std::make_shared<SharedState>(io.get_executor(), std::move(config), std::move(database))) {}
 
 Server::~Server() { stop(); }
 

@@ -288,9 +288,11 @@ void Session::send_error(pb::ErrorCode code, const std::string& message, std::ui
   send(envelope);
 }
 
-void Session::deliver(const std::shared_ptr<const std::string>& frame) { enqueue(frame, false); }
+void Session::deliver(const std::shared_ptr<const std::string>& frame, std::uint32_t frames) {
+  enqueue(frame, false, frames);
+}
 
-void Session::enqueue(std::shared_ptr<const std::string> frame, bool force) {
+void Session::enqueue(std::shared_ptr<const std::string> frame, bool force, std::uint32_t frames) {
   bool start = false;
   bool overflow = false;
   {
@@ -302,7 +304,7 @@ void Session::enqueue(std::shared_ptr<const std::string> frame, bool force) {
     } else {
       queued_bytes_ += frame->size();
       queue_.push_back(std::move(frame));
-      state_->counters().messages_out.fetch_add(1, std::memory_order_relaxed);
+      state_->counters().messages_out.fetch_add(frames, std::memory_order_relaxed);
       if (!writing_) writing_ = start = true;
     }
   }

@@ -29,10 +29,10 @@ class Session : public std::enable_shared_from_this<Session> {
   ~Session();
 
   void start();
-  // Queues one encoded frame (shared, immutable). Thread-safe. A queue beyond
-  // max_send_queue_bytes closes the session (slow consumer); frames for a
-  // closing session are dropped.
-  void deliver(const std::shared_ptr<const std::string>& frame);
+  // Queues encoded frames (one buffer holding `frames` of them; shared,
+  // immutable). Thread-safe. A queue beyond max_send_queue_bytes closes the
+  // session (slow consumer); frames for a closing session are dropped.
+  void deliver(const std::shared_ptr<const std::string>& frame, std::uint32_t frames = 1);
   // Sends Error{code, reason, fatal} and closes. Thread-safe.
   void shutdown(pb::ErrorCode code, std::string reason);
 
@@ -58,7 +58,7 @@ class Session : public std::enable_shared_from_this<Session> {
   // update_sequence: of the ParameterUpdate the error rejects (0: none).
   void send_error(pb::ErrorCode code, const std::string& message, std::uint32_t update_sequence = 0);
   void fatal(pb::ErrorCode code, const std::string& reason);
-  void enqueue(std::shared_ptr<const std::string> frame, bool force);
+  void enqueue(std::shared_ptr<const std::string> frame, bool force, std::uint32_t frames = 1);
   void do_write();
   void start_write();
   void stop_writing_locked();  // queue_mutex_ held

@@ -1,5 +1,6 @@
 #include "shared_state.h"
 
+#include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
 #include "interpose/wire/framing.h"
@@ -8,8 +9,10 @@
 
 namespace interpose::server {
 
-SharedState::SharedState(ServerConfig config, std::shared_ptr<const DistributedDatabase> database)
-    : config_(std::move(config)),
+SharedState::SharedState(boost::asio::any_io_executor executor, ServerConfig config,
+                         std::shared_ptr<const DistributedDatabase> database)
+    : executor_(std::move(executor)),
+      config_(std::move(config)),
       database_(std::move(database)),
       // The clock starts at 1 s, never 0: start_ms 0 means "now" on the wire.
       epoch_(std::chrono::steady_clock::now() - std::chrono::seconds(1)) {}
@@ -66,12 +69,49 @@ void SharedState::join(const std::shared_ptr<Session>& session, const std::strin
   // Queued under the lock: every relay to the new member comes after it.
   session->deliver(std::make_shared<const std::string>(wire::encode_frame(reply)));
 
-  pb::Envelope announce;
-  announce.mutable_avatar_joined()->set_avatar(session->avatar());
-  broadcast_locked(room, session->avatar(), std::make_shared<const std::string>(wire::encode_frame(announce)));
   room.members.emplace(session->avatar(), Member{session, session.get(), false, {}});
+  room.unannounced.push_back(session->avatar());
+  if (!room.announcement_posted) {
+    room.announcement_posted = true;
+    boost::asio::post(executor_, [self = shared_from_this(), room_name] { self->announce_joins(room_name); });
+  }
   session->room = room_name;
   session->in_room = true;
+}
+
+void SharedState::announce_joins(const std::string& room_name) {
+  std::lock_guard lock(rooms_mutex_);
+  auto it = rooms_.find(room_name);
+  if (it == rooms_.end()) return;
+  it->second.announcement_posted = false;
+  announce_joins_locked(it->second);
+}
+
+void SharedState::announce_joins_locked(Room& room) {
+  if (room.unannounced.empty()) return;
+  std::string frames;
+  struct Position {
+    std::size_t end;      // of the newcomer's own frame in the batch
+    std::uint32_t after;  // frames after it
+  };
+  std::unordered_map<std::uint32_t, Position> newcomers;
+  pb::Envelope announce;
+  const auto count = static_cast<std::uint32_t>(room.unannounced.size());
+  for (std::uint32_t k = 0; k < count; ++k) {
+    announce.mutable_avatar_joined()->set_avatar(room.unannounced[k]);
+    wire::append_frame(announce, &frames);
+    newcomers.emplace(room.unannounced[k], Position{frames.size(), count - 1 - k});
+  }
+  room.unannounced.clear();
+  const auto batch = std::make_shared<const std::string>(std::move(frames));
+  for (auto& [id, member] : room.members) {
+    const auto own = newcomers.find(id);
+    if (own == newcomers.end()) {
+      member.raw->deliver(batch, count);
+    } else if (own->second.after > 0) {  // its snapshot listed those before it
+      member.raw->deliver(std::make_shared<const std::string>(batch->substr(own->second.end)), own->second.after);
+    }
+  }
 }
 
 void SharedState::leave(Session* session, const std::string& reason) {
@@ -81,6 +121,7 @@ void SharedState::leave(Session* session, const std::string& reason) {
   auto it = rooms_.find(session->room);
   if (it == rooms_.end()) return;
   Room& room = it->second;
+  announce_joins_locked(room);  // the others hear of a join before of its leave
   room.members.erase(session->avatar());
   pb::Envelope announce;
   announce.mutable_avatar_left()->set_avatar(session->avatar());
@@ -107,6 +148,7 @@ void SharedState::relay_update(Session* from, const pb::ParameterUpdate& update)
     member->second.last = std::move(resolved);
   }
   counters_.updates_relayed.fetch_add(1, std::memory_order_relaxed);
+  announce_joins_locked(it->second);
   broadcast_locked(it->second, from->avatar(), frame);
 }
 
@@ -118,6 +160,7 @@ void SharedState::relay_checksum(Session* from, const pb::PoseChecksum& checksum
   if (!from->in_room) return;
   auto it = rooms_.find(from->room);
   if (it == rooms_.end()) return;
+  announce_joins_locked(it->second);
   broadcast_locked(it->second, from->avatar(), frame);
 }
 

@@ -2,6 +2,14 @@
 // Rooms, avatar ids and counters shared by every session (private to the
 // server library). One mutex guards the rooms; fan-out happens under it so
 // every member sees a room's updates in one order.
+//
+// Joins are announced in batches: the avatars that joined a room since its
+// last announcement go out as one buffer of AvatarJoined frames (posted to
+// run after the handlers already queued, so a burst of joins makes a few
+// broadcasts instead of one per join and member: 1000 clients joining at
+// once would otherwise be 500 000 single-frame deliveries). Anything else
+// the room sends (an update, a checksum, a leave) flushes the batch first,
+// so every member still hears of an avatar before anything it does.
 
 #include <atomic>
 #include <chrono>
@@ -11,6 +19,8 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include <boost/asio/any_io_executor.hpp>
 
 #include "interpose/server/config.h"
 #include "interpose/server/distributed_database.h"
@@ -29,7 +39,9 @@ struct Counters {
 
 class SharedState : public std::enable_shared_from_this<SharedState> {
  public:
-  SharedState(ServerConfig config, std::shared_ptr<const DistributedDatabase> database);
+  // Announcements of joins run on `executor`.
+  SharedState(boost::asio::any_io_executor executor, ServerConfig config,
+              std::shared_ptr<const DistributedDatabase> database);
 
   const ServerConfig& config() const { return config_; }
   const DistributedDatabase& database() const { return *database_; }
@@ -63,9 +75,16 @@ class SharedState : public std::enable_shared_from_this<SharedState> {
   };
   struct Room {
     std::unordered_map<std::uint32_t, Member> members;  // by avatar id
+    std::vector<std::uint32_t> unannounced;  // joined since the last announcement, in join order
+    bool announcement_posted = false;
   };
   void broadcast_locked(Room& room, std::uint32_t except_avatar, const std::shared_ptr<const std::string>& frame);
+  // Sends the pending AvatarJoined frames: the whole batch to members that
+  // joined before it, to each newcomer the part after its own join.
+  void announce_joins_locked(Room& room);
+  void announce_joins(const std::string& room_name);
 
+  boost::asio::any_io_executor executor_;
   ServerConfig config_;
   std::shared_ptr<const DistributedDatabase> database_;
   Counters counters_;

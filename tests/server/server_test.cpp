@@ -1,6 +1,7 @@
 // Integration tests of interpose-server over real loopback sockets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "interpose/wire/database_codec.h"
@@ -190,6 +191,72 @@ TEST(Server, MembersLearnWhoJoinsAndLeaves) {
   ASSERT_TRUE(left);
   EXPECT_EQ(left->avatar_left().avatar(), joined_id);
   EXPECT_FALSE(left->avatar_left().reason().empty());
+}
+
+// Joins in a burst are announced in batches: every member still learns of
+// every other avatar exactly once (from its Joined snapshot or an
+// AvatarJoined, never both, never itself), in join order, and of a newcomer
+// before anything the newcomer does.
+TEST(Server, ABurstOfJoinsIsAnnouncedOnceToEveryMemberInOrder) {
+  TestServer server;
+  const std::string& id = server.database().id();
+  RawClient observer(server.port());
+  const std::uint32_t first = observer.enter(id);
+  constexpr int kGuests = 24;
+  std::vector<std::unique_ptr<RawClient>> guests;
+  for (int g = 0; g < kGuests; ++g) {
+    guests.push_back(std::make_unique<RawClient>(server.port()));
+    guests.back()->handshake(id);
+  }
+  pb::Envelope join;
+  join.mutable_join()->set_room("lobby");
+  // All before any Joined is read: one burst. The last guest speaks in the
+  // same write as its join, before its join can have been announced.
+  for (int g = 0; g + 1 < kGuests; ++g) guests[g]->send(join);
+  guests.back()->send_raw(wire::encode_frame(join) + wire::encode_frame(reach_update(-0.3f, 1.1f, 0.4f)));
+  std::vector<std::uint32_t> everyone{first};
+  std::vector<std::vector<std::uint32_t>> known(kGuests);
+  std::vector<std::uint32_t> self_of(kGuests);
+  for (int g = 0; g < kGuests; ++g) {
+    auto joined = guests[g]->receive_body(pb::Envelope::kJoined);
+    ASSERT_TRUE(joined) << "guest " << g;
+    self_of[g] = joined->joined().avatar();
+    everyone.push_back(self_of[g]);
+    for (std::uint32_t m : joined->joined().members()) known[g].push_back(m);
+  }
+  std::sort(everyone.begin() + 1, everyone.end());
+  // The observer: every guest once, in join order, the speaker before its update.
+  std::vector<std::uint32_t> observer_seen;
+  bool update_seen = false;
+  while (observer_seen.size() < static_cast<std::size_t>(kGuests) || !update_seen) {
+    auto e = observer.receive();
+    ASSERT_TRUE(e) << "the observer heard of " << observer_seen.size() << " guests, update " << update_seen;
+    if (e->has_avatar_joined()) observer_seen.push_back(e->avatar_joined().avatar());
+    if (e->has_update()) {
+      EXPECT_EQ(e->update().avatar(), self_of.back());
+      EXPECT_NE(std::find(observer_seen.begin(), observer_seen.end(), self_of.back()), observer_seen.end())
+          << "the speaker's update came before its AvatarJoined";
+      update_seen = true;
+    }
+  }
+  EXPECT_EQ(observer_seen, std::vector<std::uint32_t>(everyone.begin() + 1, everyone.end())) << "in join order";
+  // Every guest: each other avatar once, itself never.
+  for (int g = 0; g < kGuests; ++g) {
+    const std::uint32_t self = self_of[g];
+    const std::size_t from_snapshot = known[g].size();
+    while (known[g].size() < static_cast<std::size_t>(kGuests)) {
+      auto e = guests[g]->receive();
+      ASSERT_TRUE(e) << "avatar " << self << " heard of " << known[g].size() << " others";
+      if (e->has_avatar_joined()) known[g].push_back(e->avatar_joined().avatar());
+    }
+    std::vector<std::uint32_t> got = known[g];
+    EXPECT_TRUE(std::is_sorted(got.begin() + static_cast<std::ptrdiff_t>(from_snapshot), got.end())) << "avatar " << self;
+    std::sort(got.begin(), got.end());
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t a : everyone)
+      if (a != self) expected.push_back(a);
+    EXPECT_EQ(got, expected) << "avatar " << self;
+  }
 }
 
 TEST(Server, UpdateBeforeJoinIsAnError) {
