@@ -368,6 +368,12 @@ TEST_F(DefaultRoom, EveryKindIsBitIdenticalOnEveryClientThroughContinuations) {
     ASSERT_TRUE(run_until(io_, [&] { return b_->stats().updates_received > before; }));
     if (change == 4) late = make("late");  // joins mid-sequence: snapshot only, no history
     const pb::ParameterUpdate& mine = a_->room().at(a_->avatar()).update;
+    if (late) {  // its own socket: it may get the change after b did
+      ASSERT_TRUE(run_until(io_, [&] {
+        const auto it = late->room().find(a_->avatar());
+        return it != late->room().end() && it->second.update.SerializeAsString() == mine.SerializeAsString();
+      })) << "change " << change;
+    }
     EXPECT_EQ(b_->room().at(a_->avatar()).update.SerializeAsString(), mine.SerializeAsString());
     // Before the start the previous motion still plays; after it, the new one.
     for (double t : {-20.0, 0.0, 450.0, 1800.0}) {
