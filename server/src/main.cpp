@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   std::string database_file, export_file, log_level = "info";
   long handshake_ms = config.handshake_timeout.count(), idle_ms = config.idle_timeout.count(),
        heartbeat_ms = config.heartbeat_interval.count(), stats_ms = config.stats_interval.count(),
-       coalesce_us = config.write_coalesce.count();
+       coalesce_us = config.write_coalesce.count(), join_announce_ms = config.join_announce_delay.count();
   po::options_description options("interpose-server options");
   options.add_options()("help,h", "show this help")
       ("address", po::value(&config.address)->default_value(config.address), "listen address")
@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
        "slow-consumer limit per client")
       ("write-coalesce-us", po::value(&coalesce_us)->default_value(coalesce_us),
        "a busy client's next write waits until this long after its last one (batches frames; 0: off)")
+      ("join-announce-ms", po::value(&join_announce_ms)->default_value(join_announce_ms),
+       "joins are announced to the room in batches at most this long after the first (0: next event-loop turn)")
       ("chunk-bytes", po::value(&config.database_chunk_bytes)->default_value(config.database_chunk_bytes),
        "database download chunk size")
       ("auth-token", po::value(&config.auth_token), "require this token in Hello")
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   config.heartbeat_interval = server::Milliseconds(heartbeat_ms);
   config.stats_interval = server::Milliseconds(stats_ms);
   config.write_coalesce = std::chrono::microseconds(coalesce_us);
+  config.join_announce_delay = server::Milliseconds(join_announce_ms);
 
   std::string error;
   std::shared_ptr<const server::DistributedDatabase> database;

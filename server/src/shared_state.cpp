@@ -1,6 +1,7 @@
 #include "shared_state.h"
 
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <spdlog/spdlog.h>
 
 #include "interpose/wire/framing.h"
@@ -73,7 +74,14 @@ void SharedState::join(const std::shared_ptr<Session>& session, const std::strin
   room.unannounced.push_back(session->avatar());
   if (!room.announcement_posted) {
     room.announcement_posted = true;
-    boost::asio::post(executor_, [self = shared_from_this(), room_name] { self->announce_joins(room_name); });
+    if (config_.join_announce_delay.count() <= 0) {
+      boost::asio::post(executor_, [self = shared_from_this(), room_name] { self->announce_joins(room_name); });
+    } else {
+      auto timer = std::make_shared<boost::asio::steady_timer>(executor_, config_.join_announce_delay);
+      timer->async_wait([self = shared_from_this(), room_name, timer](boost::system::error_code) {
+        self->announce_joins(room_name);
+      });
+    }
   }
   session->room = room_name;
   session->in_room = true;

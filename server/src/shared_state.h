@@ -4,12 +4,13 @@
 // every member sees a room's updates in one order.
 //
 // Joins are announced in batches: the avatars that joined a room since its
-// last announcement go out as one buffer of AvatarJoined frames (posted to
-// run after the handlers already queued, so a burst of joins makes a few
-// broadcasts instead of one per join and member: 1000 clients joining at
-// once would otherwise be 500 000 single-frame deliveries). Anything else
-// the room sends (an update, a checksum, a leave) flushes the batch first,
-// so every member still hears of an avatar before anything it does.
+// last announcement go out as one buffer of AvatarJoined frames,
+// ServerConfig::join_announce_delay after the first of them, so a burst of
+// joins makes a few broadcasts instead of one per join and member (1000
+// clients joining within seconds would otherwise be 500 000 single-frame
+// writes). Anything else the room sends (an update, a checksum, a leave)
+// flushes the batch first, so every member still hears of an avatar before
+// anything it does.
 
 #include <atomic>
 #include <chrono>

@@ -197,8 +197,13 @@ TEST(Server, MembersLearnWhoJoinsAndLeaves) {
 // every other avatar exactly once (from its Joined snapshot or an
 // AvatarJoined, never both, never itself), in join order, and of a newcomer
 // before anything the newcomer does.
-TEST(Server, ABurstOfJoinsIsAnnouncedOnceToEveryMemberInOrder) {
-  TestServer server;
+// Parameter: ServerConfig::join_announce_delay in ms (0: the next event-loop turn).
+class JoinBurst : public ::testing::TestWithParam<int> {};
+
+TEST_P(JoinBurst, IsAnnouncedOnceToEveryMemberInOrder) {
+  auto config = test_config();
+  config.join_announce_delay = std::chrono::milliseconds(GetParam());
+  TestServer server(config);
   const std::string& id = server.database().id();
   RawClient observer(server.port());
   const std::uint32_t first = observer.enter(id);
@@ -258,6 +263,8 @@ TEST(Server, ABurstOfJoinsIsAnnouncedOnceToEveryMemberInOrder) {
     EXPECT_EQ(got, expected) << "avatar " << self;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(JoinAnnounceMs, JoinBurst, ::testing::Values(0, 20));
 
 TEST(Server, UpdateBeforeJoinIsAnError) {
   TestServer server;

@@ -34,6 +34,12 @@ struct ServerConfig {
   // 2 ms halved the fan-out p99 at 1000 members x 1 update/s on loopback
   // (BENCHMARKS.md, Network).
   std::chrono::microseconds write_coalesce{2000};
+  // Joins are announced to a room's members in batches, at most this long
+  // after the first unannounced one (0: at the next turn of the event loop).
+  // A newcomer's own messages flush the batch first, so this delays only the
+  // news of who is there; a burst of N joins costs ~N x members / batch
+  // deliveries instead of N x members single-frame writes.
+  Milliseconds join_announce_delay{20};
   std::size_t database_chunk_bytes = 32 * 1024;  // chunk size of the database download
   std::string auth_token;                  // empty: no authentication
   Milliseconds stats_interval{10000};      // periodic stats log; 0 disables
