@@ -1,6 +1,7 @@
 #include "interpose/client/client.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/post.hpp>
@@ -39,6 +40,7 @@ Client::Client(asio::any_io_executor executor, ClientOptions options)
       ping_timer_(executor),
       reconnect_timer_(executor),
       backoff_(options_.reconnect_min),
+      jitter_(std::random_device{}()),
       epoch_(std::chrono::steady_clock::now()) {}
 
 Client::~Client() {
@@ -49,6 +51,11 @@ Client::~Client() {
   ping_timer_.cancel();
   reconnect_timer_.cancel();
   resolver_.cancel();
+}
+
+Milliseconds reconnect_delay(Milliseconds backoff, double u) {
+  const auto half = backoff / 2;
+  return half + Milliseconds(std::llround(static_cast<double>((backoff - half).count()) * std::clamp(u, 0.0, 1.0)));
 }
 
 void Client::set_state(ClientState state) {
@@ -196,7 +203,7 @@ void Client::disconnect(const std::string& reason) {
     return;
   }
   set_state(ClientState::kBackoff);
-  reconnect_timer_.expires_after(backoff_);
+  reconnect_timer_.expires_after(reconnect_delay(backoff_, std::uniform_real_distribution<double>(0.0, 1.0)(jitter_)));
   backoff_ = std::min(backoff_ * 2, options_.reconnect_max);
   reconnect_timer_.async_wait([this, g = std::weak_ptr<char>(alive_), gen = generation_](error_code wait_ec) {
     if (wait_ec || g.expired() || gen != generation_) return;

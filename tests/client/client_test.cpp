@@ -457,6 +457,19 @@ TEST_F(DefaultRoom, WalkChangesContinueFromTheAvatarsPosition) {
   EXPECT_LT(glm::length(before.position(0) - after.position(0)), 0.002f);
 }
 
+TEST(ClientReconnect, TheDelayIsJitteredBetweenHalfTheBackoffAndAllOfIt) {
+  using ms = std::chrono::milliseconds;
+  EXPECT_EQ(client::reconnect_delay(ms(100), 0.0), ms(50));
+  EXPECT_EQ(client::reconnect_delay(ms(100), 1.0), ms(100));
+  EXPECT_EQ(client::reconnect_delay(ms(100), 0.5), ms(75));
+  EXPECT_EQ(client::reconnect_delay(ms(5000), 0.25), ms(3125));
+  EXPECT_EQ(client::reconnect_delay(ms(101), 0.0), ms(50));
+  EXPECT_EQ(client::reconnect_delay(ms(101), 1.0), ms(101));
+  EXPECT_EQ(client::reconnect_delay(ms(100), -3.0), ms(50));  // u is clamped
+  EXPECT_EQ(client::reconnect_delay(ms(100), 7.0), ms(100));
+  EXPECT_EQ(client::reconnect_delay(ms(0), 0.7), ms(0));
+}
+
 TEST(ClientReconnect, ResumesWithoutDownloadingAgain) {
   TempDir dir;
   auto server = std::make_unique<TestServer>();

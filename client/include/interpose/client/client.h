@@ -28,6 +28,7 @@
 #include <unordered_map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,8 @@ struct ClientOptions {
   // generator that only counts and times deliveries turns it off: updates of
   // others then go to on_update only, and room() holds this client's own.
   bool keep_replicas = true;
+  // Reconnect after a lost connection, waiting reconnect_delay(backoff, u):
+  // the back-off doubles from reconnect_min up to reconnect_max.
   bool reconnect = true;
   Milliseconds reconnect_min{100};
   Milliseconds reconnect_max{5000};
@@ -76,6 +79,11 @@ struct ClientOptions {
 
 // kDownloading: downloading the database, or waiting for another Client of
 // the registry that downloads the same one.
+// The wait before a reconnect: between half the back-off and all of it,
+// u in [0, 1] picking where ("equal jitter"), so clients that lost the same
+// server at once do not all come back in the same millisecond.
+Milliseconds reconnect_delay(Milliseconds backoff, double u);
+
 enum class ClientState { kIdle, kConnecting, kHandshaking, kDownloading, kJoining, kJoined, kBackoff, kStopped };
 const char* to_string(ClientState state);
 
@@ -235,6 +243,7 @@ class Client {
   std::uint64_t generation_ = 0;  // bumps on every (re)connect; stale handlers compare it
   ClientState state_ = ClientState::kIdle;
   Milliseconds backoff_;
+  std::minstd_rand jitter_;  // reconnect_delay's u
 
   // 16 KiB like the server's: a read holds hundreds of relayed updates, and a
   // load generator keeps one per connection (64 KiB was half of 1000 bots' RSS).
