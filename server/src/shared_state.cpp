@@ -1,6 +1,5 @@
 #include "shared_state.h"
 
-#include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <spdlog/spdlog.h>
 
@@ -52,6 +51,7 @@ std::vector<std::shared_ptr<Session>> SharedState::sessions() {
 
 void SharedState::broadcast_locked(Room& room, std::uint32_t except_avatar,
                                    const std::shared_ptr<const std::string>& frame) {
+  announce_joins_locked(room);  // members hear of a newcomer before of anything it does
   for (auto& [id, member] : room.members)
     if (id != except_avatar) member.raw->deliver(frame);
 }
@@ -72,16 +72,12 @@ void SharedState::join(const std::shared_ptr<Session>& session, const std::strin
 
   room.members.emplace(session->avatar(), Member{session, session.get(), false, {}});
   room.unannounced.push_back(session->avatar());
-  if (!room.announcement_posted) {
-    room.announcement_posted = true;
-    if (config_.join_announce_delay.count() <= 0) {
-      boost::asio::post(executor_, [self = shared_from_this(), room_name] { self->announce_joins(room_name); });
-    } else {
-      auto timer = std::make_shared<boost::asio::steady_timer>(executor_, config_.join_announce_delay);
-      timer->async_wait([self = shared_from_this(), room_name, timer](boost::system::error_code) {
-        self->announce_joins(room_name);
-      });
-    }
+  if (!room.announcement_scheduled) {  // a delay <= 0 expires at once: the next event-loop turn
+    room.announcement_scheduled = true;
+    auto timer = std::make_shared<boost::asio::steady_timer>(executor_, config_.join_announce_delay);
+    timer->async_wait([self = shared_from_this(), room_name, timer](boost::system::error_code) {
+      self->announce_joins(room_name);
+    });
   }
   session->room = room_name;
   session->in_room = true;
@@ -91,7 +87,7 @@ void SharedState::announce_joins(const std::string& room_name) {
   std::lock_guard lock(rooms_mutex_);
   auto it = rooms_.find(room_name);
   if (it == rooms_.end()) return;
-  it->second.announcement_posted = false;
+  it->second.announcement_scheduled = false;
   announce_joins_locked(it->second);
 }
 
@@ -129,7 +125,6 @@ void SharedState::leave(Session* session, const std::string& reason) {
   auto it = rooms_.find(session->room);
   if (it == rooms_.end()) return;
   Room& room = it->second;
-  announce_joins_locked(room);  // the others hear of a join before of its leave
   room.members.erase(session->avatar());
   pb::Envelope announce;
   announce.mutable_avatar_left()->set_avatar(session->avatar());
@@ -156,7 +151,6 @@ void SharedState::relay_update(Session* from, const pb::ParameterUpdate& update)
     member->second.last = std::move(resolved);
   }
   counters_.updates_relayed.fetch_add(1, std::memory_order_relaxed);
-  announce_joins_locked(it->second);
   broadcast_locked(it->second, from->avatar(), frame);
 }
 
@@ -168,7 +162,6 @@ void SharedState::relay_checksum(Session* from, const pb::PoseChecksum& checksum
   if (!from->in_room) return;
   auto it = rooms_.find(from->room);
   if (it == rooms_.end()) return;
-  announce_joins_locked(it->second);
   broadcast_locked(it->second, from->avatar(), frame);
 }
 

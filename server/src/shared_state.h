@@ -77,8 +77,9 @@ class SharedState : public std::enable_shared_from_this<SharedState> {
   struct Room {
     std::unordered_map<std::uint32_t, Member> members;  // by avatar id
     std::vector<std::uint32_t> unannounced;  // joined since the last announcement, in join order
-    bool announcement_posted = false;
+    bool announcement_scheduled = false;
   };
+  // Delivers to every member but except_avatar, after the pending join announcements.
   void broadcast_locked(Room& room, std::uint32_t except_avatar, const std::shared_ptr<const std::string>& frame);
   // Sends the pending AvatarJoined frames: the whole batch to members that
   // joined before it, to each newcomer the part after its own join.
