@@ -151,6 +151,35 @@ TEST_F(Limits, AnAnchorPhaseBeyondOneCycleIsRejected) {
   expect_others_unaffected();  // and nothing of the offender's reached them
 }
 
+// Protocol 3: the Error of a refused update names its sequence, so the
+// sender can withdraw exactly that one; an accepted one comes back with its
+// own; the others get neither the refused update nor any sequence.
+TEST_F(Limits, ARefusedUpdateIsNamedByItsSequence) {
+  RawClient offender(server_->port());
+  offender.enter(id());
+  pb::Envelope bad;
+  bad.mutable_update()->mutable_generic()->set_grid(7);  // no such grid
+  bad.mutable_update()->mutable_generic()->add_values(1);
+  bad.mutable_update()->set_sequence(41);
+  pb::Envelope good = reach_update(-0.3f, 1.0f, 0.4f);
+  good.mutable_update()->set_sequence(42);
+  offender.send_raw(wire::encode_frame(bad) + wire::encode_frame(good));
+  auto error = offender.receive_body(pb::Envelope::kError);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->error().code(), pb::ERROR_INVALID_PARAMETER);
+  EXPECT_EQ(error->error().update_sequence(), 41u);
+  EXPECT_FALSE(error->error().fatal());
+  auto echo = offender.receive_body(pb::Envelope::kUpdate);
+  ASSERT_TRUE(echo);
+  EXPECT_EQ(echo->update().sequence(), 42u);
+  auto relayed = observer_->receive_body(pb::Envelope::kUpdate);  // the good one only
+  ASSERT_TRUE(relayed);
+  EXPECT_EQ(relayed->update().avatar(), offender.avatar());
+  EXPECT_TRUE(relayed->update().has_reach_pose());
+  EXPECT_EQ(relayed->update().sequence(), 0u);
+  expect_others_unaffected();
+}
+
 TEST_F(Limits, WriteTextOutsideTheAlphabetIsRejected) {
   RawClient offender(server_->port());
   offender.enter(id());
